@@ -1,0 +1,54 @@
+# The R-R-R example of Ursu-Fischer (2016), "A computing method of the positional accuracy for the
+# R-R-R type serial robot". `cargo run --release -- analyze` runs this file (a copy is built into
+# the binary, so `chainacc analyze` works from any folder).
+#
+# Numbers are SI (m, rad) unless they carry a unit: "7.5 mm", "15 deg".
+
+robot:
+  urdf: ../robots/rrr.urdf      # relative to this file
+  base: base_link
+  tip: link3
+  tool:                          # the paper's point P in frame 3: (p1, p2, p3)
+    xyz: [0.15, 0.60, 0.40]
+
+display:
+  angle: deg                     # deg or rad
+  length: m                      # m or mm
+
+# Allowed absolute errors of P along the base axes (the paper's |dx_P0|, |dy_P0|, |dz_P0|).
+allowed:
+  x: 7.5 mm
+  y: 7.5 mm
+  z: 12.5 mm
+
+# equal-errors is the paper's eq. 16; equal-effects gives each joint the same share of the error.
+methods: [equal-errors, equal-effects]
+
+points:
+  - name: P0
+    position: [-0.25, 1.50, 1.50]
+    # The paper analyses the branch (15.123, 36.940, -78.679) deg; start Newton-Raphson near it.
+    seed: ["15 deg", "37 deg", "-79 deg"]
+
+# The paper's Fig. 4 moves P along AB (parallel to Ox), CD (parallel to Oy) and DE (parallel to
+# Oz) but does not print the end points. These are 0.5 m long; AB and CD pass through P0 and DE
+# starts where CD ends. Why these: P turns about the joint-3 axis at sqrt(p2^2 + p3^2) = 0.721 m,
+# and the joint-3 axis about the joint-2 axis at L2 = 1 m, so P reaches 0.279 m to 1.721 m from
+# the joint-2 axis. P0 is already at 1.594 m; along these segments that distance stays between
+# 1.14 m and 1.65 m, away from the outer boundary (the elbow singularity, where the arm is
+# stretched) and from joint 1's axis, so warm-started Newton-Raphson follows the paper's branch
+# from end to end. (CD cannot go further in +y: y = 1.6 at x = -0.25, z = 1.5 is already out of
+# reach.)
+trajectories:
+  - name: AB
+    line: { from: [-0.50, 1.50, 1.50], to: [0.00, 1.50, 1.50] }
+    samples: 51
+    seed: ["15 deg", "37 deg", "-79 deg"]   # the paper's branch at the first sample
+  - name: CD
+    line: { from: [-0.25, 1.05, 1.50], to: [-0.25, 1.55, 1.50] }
+    samples: 51
+    seed: ["15 deg", "37 deg", "-79 deg"]
+  - name: DE
+    line: { from: [-0.25, 1.55, 1.50], to: [-0.25, 1.55, 1.00] }
+    samples: 51
+    seed: ["15 deg", "37 deg", "-79 deg"]

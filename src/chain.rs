@@ -1,0 +1,252 @@
+//! The kinematic model: a serial chain of revolute and prismatic joints, built once, immutable.
+//!
+//! A [`Chain`] holds what the URDF says about the path from a base link to a tip link (names, joint
+//! types, limits, the fixed transforms between joints with fixed joints folded in) and what the
+//! product of exponentials needs: the space-frame screw axes `S_i` and the home pose `M` of the
+//! tool frame, both at `q = 0`. Computations are free functions over it ([`crate::fk`],
+//! [`crate::jacobian`], [`crate::ik`], ...), in the style of Pinocchio's model/data split.
+//!
+//! Units: metres and radians. Frames: every vector is expressed in the base link's frame unless a
+//! name says otherwise (`*_local` means the joint's own frame).
+
+use crate::error::{Error, Result};
+use crate::screw::{Pose, Screw};
+use nalgebra::Vector3;
+
+/// The kind of a moving joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointKind {
+    /// Rotation about an axis, with limits (URDF `revolute`). Joint value in rad.
+    Revolute,
+    /// Rotation about an axis without limits (URDF `continuous`). Joint value in rad.
+    Continuous,
+    /// Translation along an axis (URDF `prismatic`). Joint value in m.
+    Prismatic,
+}
+
+impl JointKind {
+    /// `true` for revolute and continuous joints (values in rad), `false` for prismatic (m).
+    pub fn is_rotational(self) -> bool {
+        !matches!(self, JointKind::Prismatic)
+    }
+
+    /// The letter of the paper's type notation: `R` or `T`.
+    pub fn letter(self) -> char {
+        if self.is_rotational() { 'R' } else { 'T' }
+    }
+
+    /// The unit of the joint value: `"rad"` or `"m"`.
+    pub fn si_unit(self) -> &'static str {
+        if self.is_rotational() { "rad" } else { "m" }
+    }
+}
+
+/// Joint position limits (rad or m). `None` when the URDF gives none (continuous joints).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Limits {
+    /// Lower limit.
+    pub lower: f64,
+    /// Upper limit.
+    pub upper: f64,
+}
+
+impl Limits {
+    /// `true` when `lower <= q <= upper` (with a tolerance of `1e-12`).
+    pub fn contains(&self, q: f64) -> bool {
+        q >= self.lower - 1e-12 && q <= self.upper + 1e-12
+    }
+}
+
+/// One moving joint of a chain.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Joint {
+    /// The URDF name.
+    pub name: String,
+    /// Revolute, continuous or prismatic.
+    pub kind: JointKind,
+    /// Position limits, `None` when unlimited.
+    pub limits: Option<Limits>,
+    /// The joint's child link.
+    pub child_link: String,
+    /// Transform from the previous moving joint's frame (or the base) to this joint's frame at
+    /// `q = 0`, fixed joints in between folded in.
+    pub origin: Pose,
+    /// Unit joint axis in the joint's own frame.
+    pub axis_local: Vector3<f64>,
+}
+
+impl Joint {
+    /// The motion of the joint in its own frame for the value `q` (rad or m).
+    pub fn motion(&self, q: f64) -> Pose {
+        match self.kind {
+            JointKind::Prismatic => Pose::from_parts(
+                (self.axis_local * q).into(),
+                nalgebra::Rotation3::identity(),
+            ),
+            _ => Pose::from_parts(
+                nalgebra::Translation3::identity(),
+                nalgebra::Rotation3::from_axis_angle(
+                    &nalgebra::Unit::new_unchecked(self.axis_local),
+                    q,
+                ),
+            ),
+        }
+    }
+}
+
+/// A serial chain between a base link and a tip link, with an optional tool frame on the tip.
+///
+/// Built by [`crate::urdf::load_chain`] (or [`Chain::new`]); never mutated afterwards. To change the
+/// tool, build a new chain with [`Chain::with_tool`].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Chain {
+    /// The robot's name from the URDF.
+    pub robot_name: String,
+    /// The base link: every pose and vector is expressed in its frame.
+    pub base_link: String,
+    /// The tip link.
+    pub tip_link: String,
+    /// The moving joints, base to tip.
+    pub joints: Vec<Joint>,
+    /// Transform from the last moving joint's frame (or the base) to the tip link's frame.
+    pub tip_offset: Pose,
+    /// Transform from the tip link's frame to the tool frame (identity when no tool is given).
+    pub tool: Pose,
+    /// Space-frame screw axes `S_i = (w_i, v_i)` at `q = 0`, angular first.
+    pub screws: Vec<Screw>,
+    /// Home pose `M` of the tool frame in the base frame at `q = 0`.
+    pub home: Pose,
+}
+
+impl Chain {
+    /// Builds a chain from its joints and fixed transforms, computing the screw axes and `M`.
+    ///
+    /// # Behavior
+    /// Every joint axis is normalised; a zero or non-finite axis, a non-finite origin or limits with
+    /// `lower > upper` are rejected with an error naming the joint.
+    pub fn new(
+        robot_name: impl Into<String>,
+        base_link: impl Into<String>,
+        tip_link: impl Into<String>,
+        mut joints: Vec<Joint>,
+        tip_offset: Pose,
+        tool: Pose,
+    ) -> Result<Self> {
+        for j in &mut joints {
+            let n = j.axis_local.norm();
+            if !n.is_finite() || n < 1e-12 {
+                return Err(Error::Chain(format!(
+                    "joint '{}': axis ({}, {}, {}) is zero or not finite",
+                    j.name, j.axis_local.x, j.axis_local.y, j.axis_local.z
+                )));
+            }
+            j.axis_local /= n;
+            if !pose_is_finite(&j.origin) {
+                return Err(Error::Chain(format!(
+                    "joint '{}': origin is not finite",
+                    j.name
+                )));
+            }
+            if let Some(l) = j.limits
+                && (l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper)
+            {
+                return Err(Error::Chain(format!(
+                    "joint '{}': lower limit {} is above upper limit {}",
+                    j.name, l.lower, l.upper
+                )));
+            }
+        }
+        if !pose_is_finite(&tip_offset) || !pose_is_finite(&tool) {
+            return Err(Error::Chain("tip or tool transform is not finite".into()));
+        }
+        let mut t = Pose::identity();
+        let mut screws = Vec::with_capacity(joints.len());
+        for j in &joints {
+            t *= j.origin;
+            let w = t.rotation * j.axis_local;
+            screws.push(match j.kind {
+                JointKind::Prismatic => Screw::prismatic(w),
+                _ => Screw::revolute(w, t.translation.vector),
+            });
+        }
+        let home = t * tip_offset * tool;
+        Ok(Self {
+            robot_name: robot_name.into(),
+            base_link: base_link.into(),
+            tip_link: tip_link.into(),
+            joints,
+            tip_offset,
+            tool,
+            screws,
+            home,
+        })
+    }
+
+    /// The same chain with another tool frame (in the tip link's frame).
+    pub fn with_tool(&self, tool: Pose) -> Result<Self> {
+        Chain::new(
+            self.robot_name.clone(),
+            self.base_link.clone(),
+            self.tip_link.clone(),
+            self.joints.clone(),
+            self.tip_offset,
+            tool,
+        )
+    }
+
+    /// The number of moving joints `n`.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joint types in the paper's notation, e.g. `"R-R-R"`.
+    pub fn type_string(&self) -> String {
+        self.joints
+            .iter()
+            .map(|j| j.kind.letter().to_string())
+            .collect::<Vec<_>>()
+            .join("-")
+    }
+
+    /// `true` when the chain has both rotational and prismatic joints (so joint errors of the two
+    /// kinds are in different units).
+    pub fn mixes_units(&self) -> bool {
+        let r = self.joints.iter().any(|j| j.kind.is_rotational());
+        let t = self.joints.iter().any(|j| !j.kind.is_rotational());
+        r && t
+    }
+
+    /// Checks that `q` has one finite value per joint.
+    pub fn check_joints(&self, q: &[f64]) -> Result<()> {
+        if q.len() != self.dof() {
+            return Err(Error::InvalidInput(format!(
+                "expected {} joint values for chain {} -> {}, got {}",
+                self.dof(),
+                self.base_link,
+                self.tip_link,
+                q.len()
+            )));
+        }
+        if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::InvalidInput(format!(
+                "joint '{}': value {v} is not finite",
+                self.joints[i].name
+            )));
+        }
+        Ok(())
+    }
+
+    /// `true` when every joint value is inside its limits (joints without limits always are).
+    pub fn within_limits(&self, q: &[f64]) -> bool {
+        self.joints
+            .iter()
+            .zip(q)
+            .all(|(j, &v)| j.limits.is_none_or(|l| l.contains(v)))
+    }
+}
+
+fn pose_is_finite(p: &Pose) -> bool {
+    p.translation.vector.iter().all(|v| v.is_finite())
+        && p.rotation.matrix().iter().all(|v| v.is_finite())
+}

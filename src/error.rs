@@ -1,0 +1,62 @@
+//! The library's error type.
+//!
+//! Every message names the thing at fault (the file, the joint, the link or the config key) and fits
+//! on one line, so that the command-line front end can print it as it is.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in chainacc.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// The URDF text could not be parsed, or its model is not valid.
+    #[error("{origin}: {message}")]
+    Urdf {
+        /// The file name (or `<string>`), with `:line` where it is known.
+        origin: String,
+        /// What is wrong, naming the joint or the link.
+        message: String,
+    },
+    /// The chain cannot be built between the requested links.
+    #[error("{0}")]
+    Chain(String),
+    /// The YAML config is malformed or inconsistent.
+    #[error("{origin}: {message}")]
+    Config {
+        /// The file name, with `:line:column` where it is known.
+        origin: String,
+        /// What is wrong, naming the key.
+        message: String,
+    },
+    /// A caller passed a value that does not fit (wrong length, not finite, out of range).
+    #[error("{0}")]
+    InvalidInput(String),
+    /// Newton-Raphson inverse kinematics did not converge.
+    #[error(
+        "inverse kinematics did not converge: residual {residual:.3e} after {iterations} iterations \
+         from {starts} start(s) (target {target}); is the target reachable?"
+    )]
+    IkNotConverged {
+        /// The smallest residual norm reached (m for position, mixed m/rad for pose).
+        residual: f64,
+        /// Newton iterations used by the best start.
+        iterations: usize,
+        /// How many starting points were tried.
+        starts: usize,
+        /// The target, formatted for the message.
+        target: String,
+    },
+    /// The tolerance problem cannot be posed as asked.
+    #[error("{0}")]
+    Tolerance(String),
+}
+
+/// `Result` with chainacc's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,52 @@
+//! Forward kinematics by the product of exponentials, and by URDF frame chaining as a cross-check.
+//!
+//! `T(q) = exp([S_1] q_1) exp([S_2] q_2) ... exp([S_n] q_n) M` (Modern Robotics eq. 4.14, the
+//! "space form"; Negrean's eq. for the matrix-exponential direct kinematics). `q` in rad for
+//! rotational joints, m for prismatic ones; the pose is the tool frame in the base frame.
+
+use crate::chain::Chain;
+use crate::screw::Pose;
+use nalgebra::Vector3;
+
+/// The tool pose `T(q)` in the base frame, by the product of exponentials.
+///
+/// # Arguments
+/// * `q`: one value per joint, base to tip (rad or m). Its length is not checked here (the hot
+///   path); extra values are ignored and missing ones are taken as 0. Use
+///   [`Chain::check_joints`] on user input.
+///
+/// # Performance
+/// No heap allocation: `n` fixed-size 4 x 4 products.
+///
+/// # Example
+/// ```
+/// use chainacc::{fk, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let p = fk::tool_point(&chain, &[0.0, 0.0, 0.0]);
+/// approx::assert_relative_eq!(p, nalgebra::Vector3::new(0.15, 1.6, 1.4), epsilon = 1e-12);
+/// ```
+pub fn tool_pose(chain: &Chain, q: &[f64]) -> Pose {
+    let mut t = Pose::identity();
+    for (s, &qi) in chain.screws.iter().zip(q) {
+        t *= s.exp(qi);
+    }
+    t * chain.home
+}
+
+/// The tool point (origin of the tool frame) in the base frame (m).
+pub fn tool_point(chain: &Chain, q: &[f64]) -> Vector3<f64> {
+    tool_pose(chain, q).translation.vector
+}
+
+/// The tool pose by chaining URDF frames: `T = prod_i (origin_i * motion_i(q_i)) * tip * tool`.
+///
+/// This is the textbook homogeneous-transform chain of the paper's eq. 13, computed from the
+/// joints' own frames rather than from the screw axes; it agrees with [`tool_pose`] to rounding and
+/// serves as an independent check of the screw axes and `M`.
+pub fn frame_chaining(chain: &Chain, q: &[f64]) -> Pose {
+    let mut t = Pose::identity();
+    for (j, &qi) in chain.joints.iter().zip(q) {
+        t = t * j.origin * j.motion(qi);
+    }
+    t * chain.tip_offset * chain.tool
+}

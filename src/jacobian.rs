@@ -1,0 +1,150 @@
+//! Jacobians of the product-of-exponentials map: space, body, tool point, and the space Jacobian's
+//! time derivative.
+//!
+//! # Conventions
+//! Six-row Jacobians are **angular rows first**: rows 0-2 are `w`, rows 3-5 are `v`, like
+//! [`crate::screw::Screw`]. The space Jacobian's column `i` is `Ad_{T_1..T_{i-1}} S_i` (Modern
+//! Robotics eq. 5.11); its linear rows are the velocity of the point at the base origin. The tool
+//! point Jacobian (3 x n, base-frame axes, m per rad or m per m) is the one the paper's eq. 16 uses:
+//! `J_p[:, i] = v_i + w_i x p`, the derivative of the tool point's coordinates with respect to
+//! `q_i`. The body Jacobian is `Ad_{T^-1} J_s`, in the tool frame (Modern Robotics eq. 5.18).
+
+use crate::chain::Chain;
+use crate::screw::{Pose, Screw};
+use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
+
+/// Reusable buffers for one chain: the pose and all Jacobian columns of the last evaluation.
+///
+/// Create it once per chain (and per thread) with [`Workspace::new`], then call
+/// [`Workspace::update`] for each `q`: no heap allocation per call.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    /// Space-frame twists of the joints at the current `q`: column `i` of the space Jacobian.
+    pub columns: Vec<Screw>,
+    /// The tool pose `T(q)` in the base frame.
+    pub pose: Pose,
+}
+
+impl Workspace {
+    /// Buffers sized for `chain`.
+    pub fn new(chain: &Chain) -> Self {
+        Self {
+            columns: chain.screws.clone(),
+            pose: chain.home,
+        }
+    }
+
+    /// Evaluates the pose and every space-Jacobian column at `q`, in one pass over the joints.
+    ///
+    /// # Performance
+    /// One exponential, one adjoint and one 4 x 4 product per joint; no allocation.
+    pub fn update(&mut self, chain: &Chain, q: &[f64]) {
+        let mut t = Pose::identity();
+        for ((col, s), &qi) in self.columns.iter_mut().zip(&chain.screws).zip(q) {
+            *col = s.transformed(&t);
+            t *= s.exp(qi);
+        }
+        self.pose = t * chain.home;
+    }
+
+    /// The tool point `p(q)` (m, base frame) of the last [`Workspace::update`].
+    pub fn point(&self) -> Vector3<f64> {
+        self.pose.translation.vector
+    }
+
+    /// Column `i` of the tool-point Jacobian, `v_i + w_i x p` (base frame).
+    #[inline]
+    pub fn point_column(&self, i: usize) -> Vector3<f64> {
+        let c = &self.columns[i];
+        c.v + c.w.cross(&self.pose.translation.vector)
+    }
+
+    /// Writes the 3 x n tool-point Jacobian into `out` (which must have n columns).
+    pub fn point_jacobian_into(&self, out: &mut Matrix3xX<f64>) {
+        for i in 0..self.columns.len() {
+            out.set_column(i, &self.point_column(i));
+        }
+    }
+}
+
+/// The 6 x n space Jacobian `J_s(q)`, angular rows first.
+///
+/// # Example
+/// ```
+/// use chainacc::{jacobian, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let js = jacobian::space(&chain, &[0.1, 0.2, 0.3]);
+/// // Joint 1 turns about the base z axis through the origin.
+/// approx::assert_relative_eq!(js.column(0).into_owned(), nalgebra::Vector6::new(0., 0., 1., 0., 0., 0.));
+/// ```
+pub fn space(chain: &Chain, q: &[f64]) -> Matrix6xX<f64> {
+    let mut ws = Workspace::new(chain);
+    ws.update(chain, q);
+    to_matrix(&ws.columns)
+}
+
+/// The 6 x n body Jacobian `J_b(q) = Ad_{T(q)^-1} J_s(q)`, angular rows first, tool-frame axes.
+pub fn body(chain: &Chain, q: &[f64]) -> Matrix6xX<f64> {
+    let mut ws = Workspace::new(chain);
+    ws.update(chain, q);
+    let inv = ws.pose.inverse();
+    let cols: Vec<Screw> = ws.columns.iter().map(|c| c.transformed(&inv)).collect();
+    to_matrix(&cols)
+}
+
+/// The 3 x n Jacobian of the tool point in the base frame (m per rad, or m per m).
+///
+/// Row `a` holds the partial derivatives `d a / d q_j` of the paper's eq. 16 for `a` = x, y, z.
+pub fn point(chain: &Chain, q: &[f64]) -> Matrix3xX<f64> {
+    let mut ws = Workspace::new(chain);
+    ws.update(chain, q);
+    let mut out = Matrix3xX::zeros(chain.dof());
+    ws.point_jacobian_into(&mut out);
+    out
+}
+
+/// The time derivative of the space Jacobian along the joint velocity `qd`:
+/// `dJ_i/dt = sum_{k < i} [J_k, J_i] qd_k` (the Lie bracket of columns; Lynch & Park, exercise 5.x).
+pub fn space_dot(chain: &Chain, q: &[f64], qd: &[f64]) -> Matrix6xX<f64> {
+    let mut ws = Workspace::new(chain);
+    ws.update(chain, q);
+    let cols: Vec<Screw> = (0..chain.dof())
+        .map(|i| {
+            let acc = ws.columns[..i]
+                .iter()
+                .zip(qd)
+                .fold(nalgebra::Vector6::zeros(), |acc, (ck, &qk)| {
+                    acc + ck.bracket(&ws.columns[i]).to_vector() * qk
+                });
+            Screw::from_vector(&acc)
+        })
+        .collect();
+    to_matrix(&cols)
+}
+
+/// The time derivative of the tool-point Jacobian along `qd` (m per rad per s):
+/// `d/dt (v_i + w_i x p) = dv_i + dw_i x p + w_i x pdot`, with `pdot = J_p qd`.
+pub fn point_dot(chain: &Chain, q: &[f64], qd: &[f64]) -> Matrix3xX<f64> {
+    let js = space(chain, q);
+    let jsd = space_dot(chain, q, qd);
+    let p = crate::fk::tool_point(chain, q);
+    let jp = point(chain, q);
+    let pdot = &jp * nalgebra::DVector::from_column_slice(qd);
+    let pdot = Vector3::new(pdot[0], pdot[1], pdot[2]);
+    let mut out = Matrix3xX::zeros(chain.dof());
+    for i in 0..chain.dof() {
+        let w = js.fixed_view::<3, 1>(0, i).into_owned();
+        let dw = jsd.fixed_view::<3, 1>(0, i).into_owned();
+        let dv = jsd.fixed_view::<3, 1>(3, i).into_owned();
+        out.set_column(i, &(dv + dw.cross(&p) + w.cross(&pdot)));
+    }
+    out
+}
+
+fn to_matrix(cols: &[Screw]) -> Matrix6xX<f64> {
+    let mut m = Matrix6xX::zeros(cols.len());
+    for (i, c) in cols.iter().enumerate() {
+        m.set_column(i, &c.to_vector());
+    }
+    m
+}

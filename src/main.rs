@@ -1,0 +1,695 @@
+//! The `chainacc` command line: a thin front end over the library.
+
+use anyhow::{Context, Result, bail};
+use chainacc::analyze;
+use chainacc::config::LoadedConfig;
+use chainacc::ik::{self, IkOptions, Target};
+use chainacc::report::{self, table};
+use chainacc::tolerance::{self, Allowed, Method};
+use chainacc::units::{AngleUnit, Dimension, DisplayUnits, LengthUnit, Quantity, parse_list};
+use chainacc::urdf::{self, ChainSpec};
+use chainacc::{Chain, fk, screw, verify};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use nalgebra::Vector3;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// How accurate can a serial robot be? Allowed joint errors from allowed tool-point errors
+/// (Ursu-Fischer's inverse problem of error theory), on any URDF chain.
+#[derive(Parser)]
+#[command(name = "chainacc", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Show the chain: joints, types, axes, limits, screw axes and home pose.
+    Info {
+        #[command(flatten)]
+        chain: ChainArgs,
+    },
+    /// Forward kinematics: the tool pose for given joint values.
+    Fk {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Joint values, comma-separated (rad and m; deg with --deg; or with units, e.g. 15deg).
+        #[arg(long, allow_hyphen_values = true)]
+        joints: String,
+    },
+    /// Inverse kinematics by Newton-Raphson: joint values that put the tool point at a target.
+    Ik {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Tool point target x,y,z in the base frame (m, or with units).
+        #[arg(long, allow_hyphen_values = true)]
+        target: String,
+        /// Also prescribe the tool frame's orientation, roll,pitch,yaw (fixed axes, URDF
+        /// convention; rad, deg with --deg): 6 equations instead of 3.
+        #[arg(long, allow_hyphen_values = true)]
+        rpy: Option<String>,
+        /// List every distinct branch found from a deterministic multi-start.
+        #[arg(long)]
+        all: bool,
+        /// Starting configuration (default: all zeros, then a multi-start if that fails).
+        #[arg(long, allow_hyphen_values = true)]
+        seed: Option<String>,
+    },
+    /// Allowed joint errors for allowed errors of the tool point (the paper's eq. 16).
+    Tolerance {
+        #[command(flatten)]
+        chain: ChainArgs,
+        /// Tool point target x,y,z (m); the configuration comes from IK.
+        #[arg(
+            long,
+            allow_hyphen_values = true,
+            conflicts_with = "joints",
+            required_unless_present = "joints"
+        )]
+        target: Option<String>,
+        /// The configuration itself, instead of --target.
+        #[arg(long, allow_hyphen_values = true)]
+        joints: Option<String>,
+        /// Allowed |dx|,|dy|,|dz| of the tool point (m, or with units such as 7.5mm).
+        #[arg(long)]
+        allowed: String,
+        /// How the allowed error is shared among the joints.
+        #[arg(long, value_enum, default_value_t = MethodArg::EqualErrors)]
+        method: MethodArg,
+        /// Per-joint scale factors for equal errors (needed when R and T joints mix).
+        #[arg(long)]
+        scale: Option<String>,
+        /// With --target: every IK branch.
+        #[arg(long)]
+        all: bool,
+        /// With --target: starting configuration of IK.
+        #[arg(long, allow_hyphen_values = true)]
+        seed: Option<String>,
+    },
+    /// Run a YAML config end to end (default: the bundled R-R-R example of the paper).
+    Analyze {
+        /// The config file; without it, the bundled configs/rrr.yaml.
+        config: Option<PathBuf>,
+        /// Output folder for the CSV and JSON files.
+        #[arg(long, default_value = "chainacc-out")]
+        out: PathBuf,
+        /// Print the JSON summary on stdout instead of the text summary.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Args)]
+struct ChainArgs {
+    /// The URDF file.
+    urdf: PathBuf,
+    /// Base link (default: the root link).
+    #[arg(long)]
+    base: Option<String>,
+    /// Tip link (default: the only leaf link).
+    #[arg(long)]
+    tip: Option<String>,
+    /// Tool point x,y,z (m) or frame x,y,z,roll,pitch,yaw (m, rad; deg with --deg) in the tip frame.
+    #[arg(long, allow_hyphen_values = true)]
+    tool: Option<String>,
+    /// Angles in degrees, in and out (default radians).
+    #[arg(long)]
+    deg: bool,
+    /// Machine-readable JSON on stdout (SI units).
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum MethodArg {
+    EqualErrors,
+    EqualEffects,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::EqualErrors => Method::EqualErrors,
+            MethodArg::EqualEffects => Method::EqualEffects,
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let msg = format!("{e:#}").replace('\n', " ");
+            eprintln!("chainacc: error: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Info { chain } => info(&chain),
+        Command::Fk { chain, joints } => fk_cmd(&chain, &joints),
+        Command::Ik {
+            chain,
+            target,
+            rpy,
+            all,
+            seed,
+        } => ik_cmd(&chain, &target, rpy.as_deref(), all, seed.as_deref()),
+        Command::Tolerance {
+            chain,
+            target,
+            joints,
+            allowed,
+            method,
+            scale,
+            all,
+            seed,
+        } => tolerance_cmd(
+            &chain,
+            target.as_deref(),
+            joints.as_deref(),
+            &allowed,
+            method.into(),
+            scale.as_deref(),
+            all,
+            seed.as_deref(),
+        ),
+        Command::Analyze { config, out, json } => analyze_cmd(config, &out, json),
+    }
+}
+
+impl ChainArgs {
+    fn units(&self) -> DisplayUnits {
+        DisplayUnits {
+            angle: if self.deg {
+                AngleUnit::Deg
+            } else {
+                AngleUnit::Rad
+            },
+            length: LengthUnit::M,
+        }
+    }
+
+    fn angle_in(&self, q: &Quantity, what: &str) -> Result<f64> {
+        if q.unit.is_none() && self.deg {
+            Ok(q.value.to_radians())
+        } else {
+            Ok(q.to_si(Dimension::Angle, what)?)
+        }
+    }
+
+    fn load(&self) -> Result<Chain> {
+        let tool = match &self.tool {
+            None => None,
+            Some(t) => {
+                let v = parse_list(t)
+                    .map_err(anyhow::Error::msg)
+                    .context("--tool")?;
+                if v.len() != 3 && v.len() != 6 {
+                    bail!(
+                        "--tool takes x,y,z or x,y,z,roll,pitch,yaw, got {} values",
+                        v.len()
+                    );
+                }
+                let mut xyz = [0.0; 3];
+                let mut rpy = [0.0; 3];
+                for i in 0..3 {
+                    xyz[i] = v[i].to_si(Dimension::Length, "--tool")?;
+                    if v.len() == 6 {
+                        rpy[i] = self.angle_in(&v[i + 3], "--tool")?;
+                    }
+                }
+                Some(screw::pose_from_xyz_rpy(xyz, rpy))
+            }
+        };
+        let spec = ChainSpec {
+            base: self.base.clone(),
+            tip: self.tip.clone(),
+            tool,
+        };
+        Ok(urdf::load_chain(&self.urdf, &spec)?)
+    }
+
+    fn joints(&self, chain: &Chain, text: &str, flag: &str) -> Result<Vec<f64>> {
+        let v = parse_list(text)
+            .map_err(anyhow::Error::msg)
+            .with_context(|| flag.to_string())?;
+        if v.len() != chain.dof() {
+            bail!(
+                "{flag}: {} values given for a chain of {} joints ({})",
+                v.len(),
+                chain.dof(),
+                chain
+                    .joints
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        chain
+            .joints
+            .iter()
+            .zip(&v)
+            .map(|(j, q)| {
+                let what = format!("{flag} (joint '{}')", j.name);
+                if j.kind.is_rotational() {
+                    self.angle_in(q, &what)
+                } else {
+                    Ok(q.to_si(Dimension::Length, &what)?)
+                }
+            })
+            .collect()
+    }
+}
+
+fn vec3(text: &str, flag: &str) -> Result<Vector3<f64>> {
+    let v = parse_list(text)
+        .map_err(anyhow::Error::msg)
+        .with_context(|| flag.to_string())?;
+    if v.len() != 3 {
+        bail!(
+            "{flag} takes three comma-separated values x,y,z, got {}",
+            v.len()
+        );
+    }
+    Ok(Vector3::new(
+        v[0].to_si(Dimension::Length, flag)?,
+        v[1].to_si(Dimension::Length, flag)?,
+        v[2].to_si(Dimension::Length, flag)?,
+    ))
+}
+
+fn joint_label(chain: &Chain, u: &DisplayUnits, j: usize) -> String {
+    format!(
+        "{} [{}]",
+        chain.joints[j].name,
+        u.joint_label(chain.joints[j].kind)
+    )
+}
+
+fn joint_text(chain: &Chain, u: &DisplayUnits, j: usize, v: f64, extra: usize) -> String {
+    let k = chain.joints[j].kind;
+    let d = if k.is_rotational() {
+        report::angle_decimals(u)
+    } else {
+        report::length_decimals(u)
+    };
+    format!("{:.*}", d + extra, u.joint(k, v))
+}
+
+fn info(args: &ChainArgs) -> Result<()> {
+    let chain = args.load()?;
+    let u = args.units();
+    if args.json {
+        let joints: Vec<_> = chain
+            .joints
+            .iter()
+            .zip(&chain.screws)
+            .map(|(j, s)| {
+                serde_json::json!({
+                    "name": j.name, "type": j.kind, "unit": j.kind.si_unit(), "child_link": j.child_link,
+                    "axis_local": [j.axis_local.x, j.axis_local.y, j.axis_local.z],
+                    "limits": j.limits,
+                    "screw_axis_space": {"w": [s.w.x, s.w.y, s.w.z], "v": [s.v.x, s.v.y, s.v.z]},
+                })
+            })
+            .collect();
+        let m = chain.home.to_homogeneous();
+        let rows: Vec<Vec<f64>> = (0..4)
+            .map(|r| (0..4).map(|c| m[(r, c)]).collect())
+            .collect();
+        let v = serde_json::json!({
+            "robot": chain.robot_name, "base_link": chain.base_link, "tip_link": chain.tip_link,
+            "types": chain.type_string(), "joints": joints, "home_pose": rows,
+            "conventions": "screw axes angular first (w, v), base frame, at q = 0; SI units",
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!(
+        "robot '{}', chain {} -> {}: {} joints, {}",
+        chain.robot_name,
+        chain.base_link,
+        chain.tip_link,
+        chain.dof(),
+        chain.type_string()
+    );
+    let mut rows = vec![vec![
+        "#".to_string(),
+        "joint".into(),
+        "type".into(),
+        "axis (joint frame)".into(),
+        "lower".into(),
+        "upper".into(),
+        "unit".into(),
+        "screw axis S = (w; v) in base frame, v in m".into(),
+    ]];
+    for (i, (j, s)) in chain.joints.iter().zip(&chain.screws).enumerate() {
+        let lim =
+            |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{:.4}", u.joint(j.kind, v)));
+        rows.push(vec![
+            (i + 1).to_string(),
+            j.name.clone(),
+            format!("{:?}", j.kind).to_lowercase(),
+            format!(
+                "({:.4}, {:.4}, {:.4})",
+                j.axis_local.x, j.axis_local.y, j.axis_local.z
+            ),
+            lim(j.limits.map(|l| l.lower)),
+            lim(j.limits.map(|l| l.upper)),
+            u.joint_label(j.kind).to_string(),
+            format!(
+                "({:.4}, {:.4}, {:.4}; {:.4}, {:.4}, {:.4})",
+                s.w.x, s.w.y, s.w.z, s.v.x, s.v.y, s.v.z
+            ),
+        ]);
+    }
+    print!("{}", table(&rows, 2));
+    print_pose("home pose M of the tool frame (q = 0)", &chain.home, &u);
+    Ok(())
+}
+
+fn print_pose(title: &str, t: &chainacc::Pose, u: &DisplayUnits) {
+    let p = t.translation.vector;
+    println!("{title}:");
+    println!("  position ({:.6}, {:.6}, {:.6}) m", p.x, p.y, p.z);
+    let r = t.rotation.matrix();
+    for i in 0..3 {
+        println!(
+            "  rotation [{:>10.6} {:>10.6} {:>10.6}]",
+            r[(i, 0)],
+            r[(i, 1)],
+            r[(i, 2)]
+        );
+    }
+    let (roll, pitch, yaw) = t.rotation.euler_angles();
+    println!(
+        "  rpy (fixed axes, URDF) ({:.6}, {:.6}, {:.6}) {}",
+        u.angle(roll),
+        u.angle(pitch),
+        u.angle(yaw),
+        u.angle_label()
+    );
+}
+
+fn fk_cmd(args: &ChainArgs, joints: &str) -> Result<()> {
+    let chain = args.load()?;
+    let q = args.joints(&chain, joints, "--joints")?;
+    let t = fk::tool_pose(&chain, &q);
+    if args.json {
+        let m = t.to_homogeneous();
+        let rows: Vec<Vec<f64>> = (0..3)
+            .map(|r| (0..3).map(|c| m[(r, c)]).collect())
+            .collect();
+        let p = t.translation.vector;
+        let v = serde_json::json!({"q": q, "position_m": [p.x, p.y, p.z], "rotation": rows});
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        print_pose("tool pose in the base frame", &t, &args.units());
+    }
+    Ok(())
+}
+
+fn ik_target(args: &ChainArgs, target: &str, rpy: Option<&str>) -> Result<Target> {
+    let p = vec3(target, "--target")?;
+    Ok(match rpy {
+        None => Target::Position(p),
+        Some(r) => {
+            let v = parse_list(r).map_err(anyhow::Error::msg).context("--rpy")?;
+            if v.len() != 3 {
+                bail!("--rpy takes roll,pitch,yaw, got {} values", v.len());
+            }
+            let a: Vec<f64> = v
+                .iter()
+                .map(|q| args.angle_in(q, "--rpy"))
+                .collect::<Result<_>>()?;
+            Target::Pose(screw::pose_from_xyz_rpy(
+                [p.x, p.y, p.z],
+                [a[0], a[1], a[2]],
+            ))
+        }
+    })
+}
+
+/// One solution from the seed (default zeros); if Newton fails there, the first branch of a
+/// multi-start.
+fn one_solution(
+    chain: &Chain,
+    target: &Target,
+    seed: Option<Vec<f64>>,
+    opts: &IkOptions,
+) -> Result<ik::IkSolution> {
+    match seed {
+        Some(s) => Ok(ik::solve(chain, target, &s, opts)?),
+        None => match ik::solve(chain, target, &vec![0.0; chain.dof()], opts) {
+            Ok(s) => Ok(s),
+            Err(_) => Ok(ik::solve_all(chain, target, opts)?.remove(0)),
+        },
+    }
+}
+
+fn ik_cmd(
+    args: &ChainArgs,
+    target: &str,
+    rpy: Option<&str>,
+    all: bool,
+    seed: Option<&str>,
+) -> Result<()> {
+    let chain = args.load()?;
+    let t = ik_target(args, target, rpy)?;
+    let opts = IkOptions::default();
+    let seed = seed.map(|s| args.joints(&chain, s, "--seed")).transpose()?;
+    let sols = if all {
+        ik::solve_all(&chain, &t, &opts)?
+    } else {
+        vec![one_solution(&chain, &t, seed, &opts)?]
+    };
+    let u = args.units();
+    if args.json {
+        let v = serde_json::json!({
+            "joint_names": chain.joints.iter().map(|j| &j.name).collect::<Vec<_>>(),
+            "joint_units": chain.joints.iter().map(|j| j.kind.si_unit()).collect::<Vec<_>>(),
+            "solutions": sols,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!(
+        "{} solution{} for {} equations:",
+        sols.len(),
+        if sols.len() == 1 { "" } else { "s" },
+        t.equations()
+    );
+    print!("{}", solutions_table(&chain, &u, &sols));
+    Ok(())
+}
+
+fn solutions_table(chain: &Chain, u: &DisplayUnits, sols: &[ik::IkSolution]) -> String {
+    let mut rows = vec![{
+        let mut h = vec!["branch".to_string()];
+        h.extend((0..chain.dof()).map(|j| joint_label(chain, u, j)));
+        h.extend(["in limits".into(), "iterations".into(), "residual".into()]);
+        h
+    }];
+    for (i, s) in sols.iter().enumerate() {
+        let mut r = vec![i.to_string()];
+        r.extend(
+            s.q.iter()
+                .enumerate()
+                .map(|(j, &v)| joint_text(chain, u, j, v, 0)),
+        );
+        r.push(if s.within_limits {
+            "yes".into()
+        } else {
+            "NO".into()
+        });
+        r.push(s.iterations.to_string());
+        r.push(format!("{:.1e}", s.residual));
+        rows.push(r);
+    }
+    table(&rows, 2)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn tolerance_cmd(
+    args: &ChainArgs,
+    target: Option<&str>,
+    joints: Option<&str>,
+    allowed: &str,
+    method: Method,
+    scale: Option<&str>,
+    all: bool,
+    seed: Option<&str>,
+) -> Result<()> {
+    let chain = args.load()?;
+    let a = vec3(allowed, "--allowed")?;
+    let allowed = Allowed::new(a.x, a.y, a.z)?;
+    let scales: Option<Vec<f64>> = scale
+        .map(|s| {
+            s.split(',')
+                .map(|v| {
+                    v.trim()
+                        .parse::<f64>()
+                        .with_context(|| format!("--scale: '{v}' is not a number"))
+                })
+                .collect::<Result<Vec<_>>>()
+        })
+        .transpose()?;
+    let opts = IkOptions::default();
+    let configs: Vec<ik::IkSolution> = match (target, joints) {
+        (_, Some(j)) => {
+            if all {
+                bail!("--all goes with --target (every IK branch), not with --joints");
+            }
+            let q = args.joints(&chain, j, "--joints")?;
+            vec![ik::IkSolution {
+                within_limits: chain.within_limits(&q),
+                q,
+                iterations: 0,
+                residual: 0.0,
+            }]
+        }
+        (Some(t), None) => {
+            let t = Target::Position(vec3(t, "--target")?);
+            let seed = seed.map(|s| args.joints(&chain, s, "--seed")).transpose()?;
+            if all {
+                ik::solve_all(&chain, &t, &opts)?
+            } else {
+                vec![one_solution(&chain, &t, seed, &opts)?]
+            }
+        }
+        (None, None) => bail!("give --target x,y,z or --joints"),
+    };
+    let mut results = Vec::new();
+    for c in &configs {
+        let r = analyze::method_result(&chain, &c.q, &allowed, method, scales.as_deref())?;
+        results.push(r);
+    }
+    let u = args.units();
+    if args.json {
+        let sols: Vec<_> = configs
+            .iter()
+            .zip(&results)
+            .map(|(c, r)| {
+                let p = fk::tool_point(&chain, &c.q);
+                serde_json::json!({
+                    "q": c.q, "within_limits": c.within_limits, "position_m": [p.x, p.y, p.z],
+                    "per_axis": r.tolerances.axes.iter().map(|a| serde_json::json!({
+                        "axis": a.axis, "allowed_m": a.allowed, "sum_abs_derivatives": a.sum,
+                        "joint_errors": a.joints,
+                    })).collect::<Vec<_>>(),
+                    "all_axes": r.tolerances.combined,
+                    "corners_outside": r.corners.iter().map(|t| t.outside).collect::<Vec<_>>(),
+                    "corner_max_excess_m": r.corners.iter().map(verify::CornerTable::max_excess).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let v = serde_json::json!({
+            "method": method.name(),
+            "joint_names": chain.joints.iter().map(|j| &j.name).collect::<Vec<_>>(),
+            "joint_units": chain.joints.iter().map(|j| j.kind.si_unit()).collect::<Vec<_>>(),
+            "units": "joint values and joint errors in joint_units (rad or m); lengths in m; null = unconstrained",
+            "solutions": sols,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!(
+        "allowed |dx| = {} m, |dy| = {} m, |dz| = {} m; method {}",
+        allowed.0[0],
+        allowed.0[1],
+        allowed.0[2],
+        method.name()
+    );
+    for (i, (c, r)) in configs.iter().zip(&results).enumerate() {
+        println!(
+            "\nconfiguration {i}{}:",
+            if c.within_limits {
+                ""
+            } else {
+                " (outside joint limits)"
+            }
+        );
+        print!("{}", solutions_table(&chain, &u, std::slice::from_ref(c)));
+        let mut rows = vec![{
+            let mut h = vec!["axis".to_string(), "sum |da/dq|".into()];
+            h.extend((0..chain.dof()).map(|j| format!("d{}", joint_label(&chain, &u, j))));
+            h.push("corners outside".into());
+            h
+        }];
+        for (ax, ct) in r.tolerances.axes.iter().zip(&r.corners) {
+            let mut row = vec![ax.axis.to_string(), format!("{:.7}", ax.sum)];
+            row.extend(
+                ax.joints
+                    .iter()
+                    .enumerate()
+                    .map(|(j, t)| tol_text(&chain, &u, j, *t)),
+            );
+            row.push(format!("{} of {}", ct.outside, ct.corners.len()));
+            rows.push(row);
+        }
+        let mut row = vec!["all".to_string(), String::new()];
+        row.extend(
+            r.tolerances
+                .combined
+                .iter()
+                .enumerate()
+                .map(|(j, t)| tol_text(&chain, &u, j, *t)),
+        );
+        row.push(format!(
+            "{} of {}",
+            r.combined_corners.iter().map(|t| t.outside).sum::<usize>(),
+            r.combined_corners
+                .iter()
+                .map(|t| t.corners.len())
+                .sum::<usize>()
+        ));
+        rows.push(row);
+        print!("{}", table(&rows, 2));
+    }
+    Ok(())
+}
+
+fn tol_text(chain: &Chain, u: &DisplayUnits, j: usize, t: tolerance::JointTolerance) -> String {
+    match t.value() {
+        Some(v) => joint_text(chain, u, j, v, 1),
+        None => "unconstrained".into(),
+    }
+}
+
+fn analyze_cmd(config: Option<PathBuf>, out: &std::path::Path, json: bool) -> Result<()> {
+    let cfg = match &config {
+        Some(p) => LoadedConfig::from_file(p)?,
+        None => LoadedConfig::bundled()?,
+    };
+    if let Some(p) = &config
+        && let (Ok(a), Ok(b)) = (std::fs::canonicalize(p), std::fs::canonicalize(out))
+        && a == b
+    {
+        bail!("--out {} is the config file itself", out.display());
+    }
+    let analysis = analyze::run(&cfg)?;
+    let name = cfg.name();
+    let files = report::output_files(&analysis, &name, &cfg.text)?;
+    let written = report::write_atomically(out, &files)?;
+    if json {
+        let j = files
+            .iter()
+            .find(|(n, _)| n == "summary.json")
+            .map(|(_, b)| b.clone())
+            .unwrap_or_default();
+        println!("{}", String::from_utf8_lossy(&j));
+    } else {
+        print!("{}", report::summary(&analysis, &name));
+        println!("\nwrote:");
+        for w in written {
+            println!("  {}", w.display());
+        }
+    }
+    Ok(())
+}

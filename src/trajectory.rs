@@ -1,0 +1,207 @@
+//! Trajectories of the tool point (segments, polylines) or of the joints, sampled evenly, with
+//! warm-started inverse kinematics so that a whole path stays on one branch.
+//!
+//! The paper moves the tool point along segments parallel to the base axes (AB parallel to Ox, CD
+//! to Oy, DE to Oz, its Fig. 4) and solves the inverse problem at every point (Figs. 5-10).
+
+use crate::chain::Chain;
+use crate::error::{Error, Result};
+use crate::ik::{self, IkOptions, Target};
+use nalgebra::Vector3;
+
+/// A path to sample.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PathSpec {
+    /// A polyline of the tool point through these points (m, base frame); two points make a segment.
+    Cartesian(Vec<Vector3<f64>>),
+    /// A polyline in joint space through these configurations (rad or m).
+    Joint(Vec<Vec<f64>>),
+}
+
+/// One sample of a path before IK: where it is along the path and what it asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Waypoint {
+    /// Path parameter in `[0, 1]`: the fraction of the path's length (Cartesian length for a tool
+    /// path, joint-space length for a joint path).
+    pub u: f64,
+    /// The tool point target (Cartesian paths) or the joint values (joint paths).
+    pub at: PathPoint,
+}
+
+/// What a sample prescribes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PathPoint {
+    /// A tool point position (m).
+    Position(Vector3<f64>),
+    /// A joint configuration.
+    Joints(Vec<f64>),
+}
+
+/// `samples` points evenly spaced by length along the path, both ends included.
+///
+/// # Errors
+/// Fewer than 2 samples or more than [`crate::config::MAX_SAMPLES`], fewer than 2 path points,
+/// points of the wrong length, or a path of zero length.
+pub fn sample(path: &PathSpec, samples: usize) -> Result<Vec<Waypoint>> {
+    if samples < 2 {
+        return Err(Error::InvalidInput(format!(
+            "samples must be at least 2, got {samples}"
+        )));
+    }
+    if samples > crate::config::MAX_SAMPLES {
+        return Err(Error::InvalidInput(format!(
+            "samples must be at most {}, got {samples}",
+            crate::config::MAX_SAMPLES
+        )));
+    }
+    let pts: Vec<Vec<f64>> = match path {
+        PathSpec::Cartesian(p) => p.iter().map(|v| v.as_slice().to_vec()).collect(),
+        PathSpec::Joint(q) => q.clone(),
+    };
+    if pts.len() < 2 {
+        return Err(Error::InvalidInput(format!(
+            "a path needs at least 2 points, got {}",
+            pts.len()
+        )));
+    }
+    let dist = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let mut cumulative = vec![0.0];
+    for w in pts.windows(2) {
+        let last = *cumulative.last().unwrap_or(&0.0);
+        cumulative.push(last + dist(&w[0], &w[1]));
+    }
+    let total = *cumulative.last().unwrap_or(&0.0);
+    if !(total > 0.0 && total.is_finite()) {
+        return Err(Error::InvalidInput(
+            "the path has zero (or non-finite) length".into(),
+        ));
+    }
+    let mut out = Vec::with_capacity(samples);
+    let mut seg = 0;
+    for k in 0..samples {
+        let u = k as f64 / (samples - 1) as f64;
+        let s = u * total;
+        while seg + 2 < cumulative.len() && s > cumulative[seg + 1] {
+            seg += 1;
+        }
+        let len = cumulative[seg + 1] - cumulative[seg];
+        let f = if len > 0.0 {
+            ((s - cumulative[seg]) / len).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let p: Vec<f64> = pts[seg]
+            .iter()
+            .zip(&pts[seg + 1])
+            .map(|(a, b)| a + (b - a) * f)
+            .collect();
+        let at = match path {
+            PathSpec::Cartesian(_) => PathPoint::Position(Vector3::new(p[0], p[1], p[2])),
+            PathSpec::Joint(_) => PathPoint::Joints(p),
+        };
+        out.push(Waypoint { u, at });
+    }
+    Ok(out)
+}
+
+/// How the first sample's IK branch is chosen.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BranchChoice {
+    /// Newton-Raphson from this configuration.
+    Seed(Vec<f64>),
+    /// This index into [`ik::solve_all`]'s sorted list.
+    Index(usize),
+}
+
+/// The configuration of the first sample by `choice`: its IK solution and, for
+/// [`BranchChoice::Index`], how many branches there were.
+pub fn first_solution(
+    chain: &Chain,
+    target: &Vector3<f64>,
+    choice: &BranchChoice,
+    options: &IkOptions,
+) -> Result<ik::IkSolution> {
+    let t = Target::Position(*target);
+    match choice {
+        BranchChoice::Seed(seed) => ik::solve(chain, &t, seed, options),
+        BranchChoice::Index(i) => {
+            let all = ik::solve_all(chain, &t, options)?;
+            let n = all.len();
+            all.into_iter().nth(*i).ok_or_else(|| {
+                Error::InvalidInput(format!(
+                    "branch {i} requested but only {n} branches exist (0..{})",
+                    n - 1
+                ))
+            })
+        }
+    }
+}
+
+/// Inverse kinematics along tool-point targets, each sample warm-started from the previous one.
+///
+/// # Errors
+/// When a sample does not converge: the sample's index and position, and the IK error.
+pub fn follow(
+    chain: &Chain,
+    targets: &[Vector3<f64>],
+    choice: &BranchChoice,
+    options: &IkOptions,
+) -> Result<Vec<ik::IkSolution>> {
+    let mut out: Vec<ik::IkSolution> = Vec::with_capacity(targets.len());
+    for (k, p) in targets.iter().enumerate() {
+        let sol = match out.last() {
+            None => first_solution(chain, p, choice, options),
+            Some(prev) => ik::solve(chain, &Target::Position(*p), &prev.q, options),
+        }
+        .map_err(|e| {
+            Error::InvalidInput(format!(
+                "sample {k} at ({:.6}, {:.6}, {:.6}) m: {e}",
+                p.x, p.y, p.z
+            ))
+        })?;
+        let sol = match out.last() {
+            Some(prev) => keep_continuous(chain, sol, &prev.q),
+            None => sol,
+        };
+        out.push(sol);
+    }
+    Ok(out)
+}
+
+/// Shifts rotational joints by multiples of 2 pi so that the path is continuous (no jump of
+/// 360 deg at the +/-180 deg seam), as long as the joint limits allow it.
+fn keep_continuous(chain: &Chain, mut sol: ik::IkSolution, prev: &[f64]) -> ik::IkSolution {
+    let tau = 2.0 * std::f64::consts::PI;
+    for ((j, v), p) in chain.joints.iter().zip(sol.q.iter_mut()).zip(prev) {
+        if j.kind.is_rotational() {
+            let shifted = *v - tau * ((*v - p) / tau).round();
+            if j.limits.is_none_or(|l| l.contains(shifted)) {
+                *v = shifted;
+            }
+        }
+    }
+    sol.within_limits = chain.within_limits(&sol.q);
+    sol
+}
+
+/// The largest change of any joint between consecutive configurations (rad or m).
+pub fn largest_step(qs: &[Vec<f64>]) -> f64 {
+    qs.windows(2)
+        .flat_map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// The tool point's cumulative path length at each configuration (m).
+pub fn arc_length(points: &[Vector3<f64>]) -> Vec<f64> {
+    let mut s = vec![0.0; points.len()];
+    for k in 1..points.len() {
+        s[k] = s[k - 1] + (points[k] - points[k - 1]).norm();
+    }
+    s
+}
