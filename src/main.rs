@@ -14,6 +14,22 @@ use nalgebra::Vector3;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// `print!` that returns an error instead of panicking when stdout is closed (`| head`).
+macro_rules! out {
+    ($($arg:tt)*) => {
+        std::io::Write::write_fmt(&mut std::io::stdout(), format_args!($($arg)*))
+            .context("writing to stdout")?
+    };
+}
+
+/// `println!` that returns an error instead of panicking when stdout is closed (`| head`).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        out!($($arg)*);
+        out!("\n");
+    }};
+}
+
 /// How accurate can a serial robot be? Allowed joint errors from allowed tool-point errors
 /// (Ursu-Fischer's inverse problem of error theory), on any URDF chain.
 #[derive(Parser)]
@@ -141,11 +157,31 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            let msg = format!("{e:#}").replace('\n', " ");
-            eprintln!("chainacc: error: {msg}");
+            // The reader of stdout went away (`chainacc ... | head`): stop quietly.
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) {
+                return ExitCode::FAILURE;
+            }
+            eprintln!("chainacc: error: {}", one_line_message(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The error and its causes on one line, leaving out a cause whose text the message already
+/// contains (the library's I/O errors print their OS error themselves).
+fn one_line_message(e: &anyhow::Error) -> String {
+    let mut msg = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !msg.contains(&c) {
+            msg.push_str(": ");
+            msg.push_str(&c);
+        }
+    }
+    msg.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -328,10 +364,10 @@ fn info(args: &ChainArgs) -> Result<()> {
             "types": chain.type_string(), "joints": joints, "home_pose": rows,
             "conventions": "screw axes angular first (w, v), base frame, at q = 0; SI units",
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!(
+    outln!(
         "robot '{}', chain {} -> {}: {} joints, {}",
         chain.robot_name,
         chain.base_link,
@@ -369,18 +405,18 @@ fn info(args: &ChainArgs) -> Result<()> {
             ),
         ]);
     }
-    print!("{}", table(&rows, 2));
-    print_pose("home pose M of the tool frame (q = 0)", &chain.home, &u);
+    out!("{}", table(&rows, 2));
+    print_pose("home pose M of the tool frame (q = 0)", &chain.home, &u)?;
     Ok(())
 }
 
-fn print_pose(title: &str, t: &chainacc::Pose, u: &DisplayUnits) {
+fn print_pose(title: &str, t: &chainacc::Pose, u: &DisplayUnits) -> Result<()> {
     let p = t.translation.vector;
-    println!("{title}:");
-    println!("  position ({:.6}, {:.6}, {:.6}) m", p.x, p.y, p.z);
+    outln!("{title}:");
+    outln!("  position ({:.6}, {:.6}, {:.6}) m", p.x, p.y, p.z);
     let r = t.rotation.matrix();
     for i in 0..3 {
-        println!(
+        outln!(
             "  rotation [{:>10.6} {:>10.6} {:>10.6}]",
             r[(i, 0)],
             r[(i, 1)],
@@ -388,13 +424,14 @@ fn print_pose(title: &str, t: &chainacc::Pose, u: &DisplayUnits) {
         );
     }
     let (roll, pitch, yaw) = t.rotation.euler_angles();
-    println!(
+    outln!(
         "  rpy (fixed axes, URDF) ({:.6}, {:.6}, {:.6}) {}",
         u.angle(roll),
         u.angle(pitch),
         u.angle(yaw),
         u.angle_label()
     );
+    Ok(())
 }
 
 fn fk_cmd(args: &ChainArgs, joints: &str) -> Result<()> {
@@ -408,9 +445,9 @@ fn fk_cmd(args: &ChainArgs, joints: &str) -> Result<()> {
             .collect();
         let p = t.translation.vector;
         let v = serde_json::json!({"q": q, "position_m": [p.x, p.y, p.z], "rotation": rows});
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        print_pose("tool pose in the base frame", &t, &args.units());
+        print_pose("tool pose in the base frame", &t, &args.units())?;
     }
     Ok(())
 }
@@ -476,16 +513,16 @@ fn ik_cmd(
             "joint_units": chain.joints.iter().map(|j| j.kind.si_unit()).collect::<Vec<_>>(),
             "solutions": sols,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!(
+    outln!(
         "{} solution{} for {} equations:",
         sols.len(),
         if sols.len() == 1 { "" } else { "s" },
         t.equations()
     );
-    print!("{}", solutions_table(&chain, &u, &sols));
+    out!("{}", solutions_table(&chain, &u, &sols));
     Ok(())
 }
 
@@ -596,10 +633,10 @@ fn tolerance_cmd(
             "units": "joint values and joint errors in joint_units (rad or m); lengths in m; null = unconstrained",
             "solutions": sols,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!(
+    outln!(
         "allowed |dx| = {} m, |dy| = {} m, |dz| = {} m; method {}",
         allowed.0[0],
         allowed.0[1],
@@ -607,7 +644,7 @@ fn tolerance_cmd(
         method.name()
     );
     for (i, (c, r)) in configs.iter().zip(&results).enumerate() {
-        println!(
+        outln!(
             "\nconfiguration {i}{}:",
             if c.within_limits {
                 ""
@@ -615,7 +652,7 @@ fn tolerance_cmd(
                 " (outside joint limits)"
             }
         );
-        print!("{}", solutions_table(&chain, &u, std::slice::from_ref(c)));
+        out!("{}", solutions_table(&chain, &u, std::slice::from_ref(c)));
         let mut rows = vec![{
             let mut h = vec!["axis".to_string(), "sum |da/dq|".into()];
             h.extend((0..chain.dof()).map(|j| format!("d{}", joint_label(&chain, &u, j))));
@@ -650,7 +687,7 @@ fn tolerance_cmd(
                 .sum::<usize>()
         ));
         rows.push(row);
-        print!("{}", table(&rows, 2));
+        out!("{}", table(&rows, 2));
     }
     Ok(())
 }
@@ -683,12 +720,12 @@ fn analyze_cmd(config: Option<PathBuf>, out: &std::path::Path, json: bool) -> Re
             .find(|(n, _)| n == "summary.json")
             .map(|(_, b)| b.clone())
             .unwrap_or_default();
-        println!("{}", String::from_utf8_lossy(&j));
+        outln!("{}", String::from_utf8_lossy(&j));
     } else {
-        print!("{}", report::summary(&analysis, &name));
-        println!("\nwrote:");
+        out!("{}", report::summary(&analysis, &name));
+        outln!("\nwrote:");
         for w in written {
-            println!("  {}", w.display());
+            outln!("  {}", w.display());
         }
     }
     Ok(())

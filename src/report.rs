@@ -576,6 +576,12 @@ pub fn write_atomically(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<P
             std::io::Write::write_all(&mut f, bytes).map_err(io(&tmp))?;
             f.sync_all().map_err(io(&tmp))?;
         }
+        // A folder in the way would make its rename fail after the others were done.
+        for (_, fin) in &temps {
+            if fin.is_dir() {
+                return Err(io(fin)(std::io::ErrorKind::IsADirectory.into()));
+            }
+        }
         for (tmp, fin) in &temps {
             std::fs::rename(tmp, fin).map_err(io(fin))?;
         }

@@ -132,7 +132,11 @@ pub fn log(t: &Pose) -> Screw {
         // acos cannot resolve angles below about 1e-8 (cos = 1 - theta^2 / 2 rounds to 1), so take
         // the rotation from the antisymmetric part of R, to first order: w = vee(R - R^T) / 2 and
         // v = p - w x p / 2. Returning w = 0 here would hide an orientation error of up to 1e-8 rad.
-        let w = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) * 0.5;
+        let w = Vector3::new(
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+        ) * 0.5;
         return Screw {
             w,
             v: p - w.cross(&p) * 0.5,

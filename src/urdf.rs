@@ -93,8 +93,18 @@ pub fn parse_robot(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
     if !text.contains("<robot") {
         return Err(err("XML but not a URDF: there is no <robot> element".into()));
     }
-    urdf_rs::read_from_string(text)
-        .map_err(|e| err(format!("not a valid URDF: {}", one_line(&e.to_string()))))
+    urdf_rs::read_from_string(text).map_err(|e| {
+        let msg = one_line(&e.to_string());
+        if msg == "No elements found" {
+            // RustyXML's word for a document that ends before its root element is closed.
+            err(
+                "not a valid URDF: the XML ends before </robot> closes it (is the file truncated?)"
+                    .into(),
+            )
+        } else {
+            err(format!("not a valid URDF: {msg}"))
+        }
+    })
 }
 
 fn one_line(s: &str) -> String {

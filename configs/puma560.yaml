@@ -1,0 +1,42 @@
+# PUMA 560, first three joints: how precisely must the arm joints hold so that the wrist centre
+# stays within +/-0.5 mm? The wrist orientation joints (4-6) do not move the wrist centre, so the
+# chain stops at link3 and the tool point is the wrist centre (the intersection of axes 4, 5, 6),
+# at (a3, d4, d3) = (0.0203, 0.4318, 0.15005) m in link3's frame (see robots/puma560.urdf).
+#
+# Numbers are SI (m, rad) unless they carry a unit: "0.5 mm", "30 deg".
+
+robot:
+  urdf: ../robots/puma560.urdf
+  base: base_link
+  tip: link3
+  tool:
+    xyz: [0.0203, 0.4318, 0.15005]
+
+display:
+  angle: deg
+  length: mm
+
+allowed:
+  x: 0.5 mm
+  y: 0.5 mm
+  z: 0.5 mm
+
+methods: [equal-errors, equal-effects]
+
+points:
+  # In front of the robot, to its left, below the shoulder; the branch with joint 1 at +42 deg and
+  # the elbow above the wrist (joint 3 near 0) is inside every joint limit.
+  - name: W0
+    position: [0.50, 0.25, 0.30]
+    seed: ["40 deg", "-15 deg", "0 deg"]
+
+trajectories:
+  # A 200 mm pass along x through W0, and a 200 mm vertical one ending at it.
+  - name: Wx
+    line: { from: [0.40, 0.25, 0.30], to: [0.60, 0.25, 0.30] }
+    samples: 41
+    seed: ["40 deg", "-15 deg", "0 deg"]
+  - name: Wz
+    line: { from: [0.50, 0.25, 0.10], to: [0.50, 0.25, 0.30] }
+    samples: 41
+    seed: ["40 deg", "-15 deg", "0 deg"]
