@@ -76,7 +76,7 @@ fn rotation(v: &Value) -> Vec<f64> {
         .as_array()
         .expect("rotation rows")
         .iter()
-        .flat_map(|r| f64s(r))
+        .flat_map(f64s)
         .collect()
 }
 
@@ -130,7 +130,10 @@ fn check_corner_table(stdout: &str, axis: &str, values: [&str; 8], outside: &[&s
             "{axis} corner {signs} should have {value}: {r}"
         );
         if outside.contains(signs) {
-            assert!(r.contains("NO"), "{axis} corner {signs} should be flagged: {r}");
+            assert!(
+                r.contains("NO"),
+                "{axis} corner {signs} should be flagged: {r}"
+            );
         } else {
             assert!(
                 !r.contains("NO") && r.contains("yes"),
@@ -252,7 +255,10 @@ fn analyze_bundled_config_from_an_empty_folder() {
         "tol_equal-errors_x_joint1_deg",
         "tol_equal-effects_all_joint3_deg",
     ] {
-        assert!(header.contains(&col), "AB.csv header lacks {col}: {header:?}");
+        assert!(
+            header.contains(&col),
+            "AB.csv header lacks {col}: {header:?}"
+        );
     }
     let data: Vec<&str> = lines.filter(|l| !l.trim().is_empty()).collect();
     assert_eq!(data.len(), 51, "AB.csv data rows");
@@ -360,12 +366,7 @@ fn info_json_gives_the_screw_axes() {
 
 #[test]
 fn fk_at_zero_is_the_home_position() {
-    let stdout = run_ok(
-        chainacc()
-            .arg("fk")
-            .arg(rrr())
-            .args(["--joints", "0,0,0"]),
-    );
+    let stdout = run_ok(chainacc().arg("fk").arg(rrr()).args(["--joints", "0,0,0"]));
     assert!(
         stdout.contains("position (0.150000, 1.600000, 1.400000) m"),
         "{stdout}"
@@ -410,12 +411,11 @@ fn fk_of_the_paper_branch_in_degrees_reaches_p0() {
 
 #[test]
 fn ik_all_finds_four_branches_that_reproduce_the_target() {
-    let v = run_json(
-        chainacc()
-            .arg("ik")
-            .arg(rrr())
-            .args(["--target=-0.25,1.5,1.5", "--all", "--json"]),
-    );
+    let v = run_json(chainacc().arg("ik").arg(rrr()).args([
+        "--target=-0.25,1.5,1.5",
+        "--all",
+        "--json",
+    ]));
     let sols = v["solutions"].as_array().unwrap();
     assert_eq!(sols.len(), 4, "{v}");
     for s in sols {
@@ -443,11 +443,13 @@ fn ik_all_finds_four_branches_that_reproduce_the_target() {
 
 #[test]
 fn ik_all_text_lists_the_branches_in_degrees() {
-    let stdout = run_ok(chainacc().arg("ik").arg(rrr()).args([
-        "--target=-0.25,1.5,1.5",
-        "--all",
-        "--deg",
-    ]));
+    let stdout =
+        run_ok(
+            chainacc()
+                .arg("ik")
+                .arg(rrr())
+                .args(["--target=-0.25,1.5,1.5", "--all", "--deg"]),
+        );
     assert!(stdout.contains("4 solutions"), "{stdout}");
     for v in ["15.123148", "36.939668", "-78.679049", "-176.198504"] {
         assert!(stdout.contains(v), "{stdout}");
@@ -457,11 +459,7 @@ fn ik_all_text_lists_the_branches_in_degrees() {
 /// Roll, pitch, yaw (fixed axes, URDF: R = Rz(yaw) Ry(pitch) Rx(roll)) of a row-major rotation.
 fn rpy(r: &[f64]) -> [f64; 3] {
     let (r11, r21, r31, r32, r33) = (r[0], r[3], r[6], r[7], r[8]);
-    [
-        r32.atan2(r33),
-        (-r31).atan2(r32.hypot(r33)),
-        r21.atan2(r11),
-    ]
+    [r32.atan2(r33), (-r31).atan2(r32.hypot(r33)), r21.atan2(r11)]
 }
 
 #[test]
