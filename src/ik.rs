@@ -400,3 +400,21 @@ fn halton(mut i: u64, base: u64) -> f64 {
     }
     r
 }
+
+/// One solution: Newton-Raphson from `seed` when given; otherwise from the zero configuration,
+/// and if that does not converge, the first branch of [`solve_all`].
+///
+/// # Errors
+/// [`Error::IkNotConverged`] when the seed (or every start) fails.
+pub fn solve_or_search(
+    chain: &Chain,
+    target: &Target,
+    seed: Option<&[f64]>,
+    options: &IkOptions,
+) -> Result<IkSolution> {
+    match seed {
+        Some(s) => solve(chain, target, s, options),
+        None => solve(chain, target, &vec![0.0; chain.dof()], options)
+            .or_else(|_| solve_all(chain, target, options).map(|mut all| all.remove(0))),
+    }
+}

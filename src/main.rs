@@ -4,11 +4,11 @@ use anyhow::{Context, Result, bail};
 use chainacc::analyze;
 use chainacc::config::LoadedConfig;
 use chainacc::ik::{self, IkOptions, Target};
-use chainacc::report::{self, table};
-use chainacc::tolerance::{self, Allowed, Method};
+use chainacc::report::{self, commands};
+use chainacc::tolerance::{Allowed, Method};
 use chainacc::units::{AngleUnit, Dimension, DisplayUnits, LengthUnit, Quantity, parse_list};
 use chainacc::urdf::{self, ChainSpec};
-use chainacc::{Chain, fk, screw, verify};
+use chainacc::{Chain, fk, screw};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use nalgebra::Vector3;
 use std::path::PathBuf;
@@ -320,117 +320,17 @@ fn vec3(text: &str, flag: &str) -> Result<Vector3<f64>> {
     ))
 }
 
-fn joint_label(chain: &Chain, u: &DisplayUnits, j: usize) -> String {
-    format!(
-        "{} [{}]",
-        chain.joints[j].name,
-        u.joint_label(chain.joints[j].kind)
-    )
-}
-
-fn joint_text(chain: &Chain, u: &DisplayUnits, j: usize, v: f64, extra: usize) -> String {
-    let k = chain.joints[j].kind;
-    let d = if k.is_rotational() {
-        report::angle_decimals(u)
-    } else {
-        report::length_decimals(u)
-    };
-    format!("{:.*}", d + extra, u.joint(k, v))
+fn print_json(v: &serde_json::Value) -> Result<()> {
+    outln!("{}", serde_json::to_string_pretty(v)?);
+    Ok(())
 }
 
 fn info(args: &ChainArgs) -> Result<()> {
     let chain = args.load()?;
-    let u = args.units();
     if args.json {
-        let joints: Vec<_> = chain
-            .joints
-            .iter()
-            .zip(&chain.screws)
-            .map(|(j, s)| {
-                serde_json::json!({
-                    "name": j.name, "type": j.kind, "unit": j.kind.si_unit(), "child_link": j.child_link,
-                    "axis_local": [j.axis_local.x, j.axis_local.y, j.axis_local.z],
-                    "limits": j.limits,
-                    "screw_axis_space": {"w": [s.w.x, s.w.y, s.w.z], "v": [s.v.x, s.v.y, s.v.z]},
-                })
-            })
-            .collect();
-        let m = chain.home.to_homogeneous();
-        let rows: Vec<Vec<f64>> = (0..4)
-            .map(|r| (0..4).map(|c| m[(r, c)]).collect())
-            .collect();
-        let v = serde_json::json!({
-            "robot": chain.robot_name, "base_link": chain.base_link, "tip_link": chain.tip_link,
-            "types": chain.type_string(), "joints": joints, "home_pose": rows,
-            "conventions": "screw axes angular first (w, v), base frame, at q = 0; SI units",
-        });
-        outln!("{}", serde_json::to_string_pretty(&v)?);
-        return Ok(());
+        return print_json(&commands::chain_json(&chain));
     }
-    outln!(
-        "robot '{}', chain {} -> {}: {} joints, {}",
-        chain.robot_name,
-        chain.base_link,
-        chain.tip_link,
-        chain.dof(),
-        chain.type_string()
-    );
-    let mut rows = vec![vec![
-        "#".to_string(),
-        "joint".into(),
-        "type".into(),
-        "axis (joint frame)".into(),
-        "lower".into(),
-        "upper".into(),
-        "unit".into(),
-        "screw axis S = (w; v) in base frame, v in m".into(),
-    ]];
-    for (i, (j, s)) in chain.joints.iter().zip(&chain.screws).enumerate() {
-        let lim =
-            |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{:.4}", u.joint(j.kind, v)));
-        rows.push(vec![
-            (i + 1).to_string(),
-            j.name.clone(),
-            format!("{:?}", j.kind).to_lowercase(),
-            format!(
-                "({:.4}, {:.4}, {:.4})",
-                j.axis_local.x, j.axis_local.y, j.axis_local.z
-            ),
-            lim(j.limits.map(|l| l.lower)),
-            lim(j.limits.map(|l| l.upper)),
-            u.joint_label(j.kind).to_string(),
-            format!(
-                "({:.4}, {:.4}, {:.4}; {:.4}, {:.4}, {:.4})",
-                s.w.x, s.w.y, s.w.z, s.v.x, s.v.y, s.v.z
-            ),
-        ]);
-    }
-    out!("{}", table(&rows, 2));
-    print_pose("home pose M of the tool frame (q = 0)", &chain.home, &u)?;
-    Ok(())
-}
-
-fn print_pose(title: &str, t: &chainacc::Pose, u: &DisplayUnits) -> Result<()> {
-    let p = t.translation.vector;
-    outln!("{title}:");
-    outln!("  position ({:.6}, {:.6}, {:.6}) m", p.x, p.y, p.z);
-    let r = t.rotation.matrix();
-    for i in 0..3 {
-        outln!(
-            "  rotation [{:>10.6} {:>10.6} {:>10.6}]",
-            r[(i, 0)],
-            r[(i, 1)],
-            r[(i, 2)]
-        );
-    }
-    let (roll, pitch, yaw) = t.rotation.euler_angles();
-    outln!(
-        "  rpy (fixed axes, URDF) ({:.6}, {:.6}, {:.6}) {}",
-        u.angle(roll),
-        u.angle(pitch),
-        u.angle(yaw),
-        u.angle_label()
-    );
+    out!("{}", commands::chain_text(&chain, &args.units()));
     Ok(())
 }
 
@@ -439,16 +339,12 @@ fn fk_cmd(args: &ChainArgs, joints: &str) -> Result<()> {
     let q = args.joints(&chain, joints, "--joints")?;
     let t = fk::tool_pose(&chain, &q);
     if args.json {
-        let m = t.to_homogeneous();
-        let rows: Vec<Vec<f64>> = (0..3)
-            .map(|r| (0..3).map(|c| m[(r, c)]).collect())
-            .collect();
-        let p = t.translation.vector;
-        let v = serde_json::json!({"q": q, "position_m": [p.x, p.y, p.z], "rotation": rows});
-        outln!("{}", serde_json::to_string_pretty(&v)?);
-    } else {
-        print_pose("tool pose in the base frame", &t, &args.units())?;
+        return print_json(&commands::pose_json(&q, &t));
     }
+    out!(
+        "{}",
+        commands::pose_text("tool pose in the base frame", &t, &args.units())
+    );
     Ok(())
 }
 
@@ -473,23 +369,6 @@ fn ik_target(args: &ChainArgs, target: &str, rpy: Option<&str>) -> Result<Target
     })
 }
 
-/// One solution from the seed (default zeros); if Newton fails there, the first branch of a
-/// multi-start.
-fn one_solution(
-    chain: &Chain,
-    target: &Target,
-    seed: Option<Vec<f64>>,
-    opts: &IkOptions,
-) -> Result<ik::IkSolution> {
-    match seed {
-        Some(s) => Ok(ik::solve(chain, target, &s, opts)?),
-        None => match ik::solve(chain, target, &vec![0.0; chain.dof()], opts) {
-            Ok(s) => Ok(s),
-            Err(_) => Ok(ik::solve_all(chain, target, opts)?.remove(0)),
-        },
-    }
-}
-
 fn ik_cmd(
     args: &ChainArgs,
     target: &str,
@@ -504,17 +383,10 @@ fn ik_cmd(
     let sols = if all {
         ik::solve_all(&chain, &t, &opts)?
     } else {
-        vec![one_solution(&chain, &t, seed, &opts)?]
+        vec![ik::solve_or_search(&chain, &t, seed.as_deref(), &opts)?]
     };
-    let u = args.units();
     if args.json {
-        let v = serde_json::json!({
-            "joint_names": chain.joints.iter().map(|j| &j.name).collect::<Vec<_>>(),
-            "joint_units": chain.joints.iter().map(|j| j.kind.si_unit()).collect::<Vec<_>>(),
-            "solutions": sols,
-        });
-        outln!("{}", serde_json::to_string_pretty(&v)?);
-        return Ok(());
+        return print_json(&commands::solutions_json(&chain, &sols));
     }
     outln!(
         "{} solution{} for {} equations:",
@@ -522,34 +394,8 @@ fn ik_cmd(
         if sols.len() == 1 { "" } else { "s" },
         t.equations()
     );
-    out!("{}", solutions_table(&chain, &u, &sols));
+    out!("{}", commands::solutions_text(&chain, &args.units(), &sols));
     Ok(())
-}
-
-fn solutions_table(chain: &Chain, u: &DisplayUnits, sols: &[ik::IkSolution]) -> String {
-    let mut rows = vec![{
-        let mut h = vec!["branch".to_string()];
-        h.extend((0..chain.dof()).map(|j| joint_label(chain, u, j)));
-        h.extend(["in limits".into(), "iterations".into(), "residual".into()]);
-        h
-    }];
-    for (i, s) in sols.iter().enumerate() {
-        let mut r = vec![i.to_string()];
-        r.extend(
-            s.q.iter()
-                .enumerate()
-                .map(|(j, &v)| joint_text(chain, u, j, v, 0)),
-        );
-        r.push(if s.within_limits {
-            "yes".into()
-        } else {
-            "NO".into()
-        });
-        r.push(s.iterations.to_string());
-        r.push(format!("{:.1e}", s.residual));
-        rows.push(r);
-    }
-    table(&rows, 2)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -597,7 +443,7 @@ fn tolerance_cmd(
             if all {
                 ik::solve_all(&chain, &t, &opts)?
             } else {
-                vec![one_solution(&chain, &t, seed, &opts)?]
+                vec![ik::solve_or_search(&chain, &t, seed.as_deref(), &opts)?]
             }
         }
         (None, None) => bail!("give --target x,y,z or --joints"),
@@ -607,96 +453,16 @@ fn tolerance_cmd(
         let r = analyze::method_result(&chain, &c.q, &allowed, method, scales.as_deref())?;
         results.push(r);
     }
-    let u = args.units();
     if args.json {
-        let sols: Vec<_> = configs
-            .iter()
-            .zip(&results)
-            .map(|(c, r)| {
-                let p = fk::tool_point(&chain, &c.q);
-                serde_json::json!({
-                    "q": c.q, "within_limits": c.within_limits, "position_m": [p.x, p.y, p.z],
-                    "per_axis": r.tolerances.axes.iter().map(|a| serde_json::json!({
-                        "axis": a.axis, "allowed_m": a.allowed, "sum_abs_derivatives": a.sum,
-                        "joint_errors": a.joints,
-                    })).collect::<Vec<_>>(),
-                    "all_axes": r.tolerances.combined,
-                    "corners_outside": r.corners.iter().map(|t| t.outside).collect::<Vec<_>>(),
-                    "corner_max_excess_m": r.corners.iter().map(verify::CornerTable::max_excess).collect::<Vec<_>>(),
-                })
-            })
-            .collect();
-        let v = serde_json::json!({
-            "method": method.name(),
-            "joint_names": chain.joints.iter().map(|j| &j.name).collect::<Vec<_>>(),
-            "joint_units": chain.joints.iter().map(|j| j.kind.si_unit()).collect::<Vec<_>>(),
-            "units": "joint values and joint errors in joint_units (rad or m); lengths in m; null = unconstrained",
-            "solutions": sols,
-        });
-        outln!("{}", serde_json::to_string_pretty(&v)?);
-        return Ok(());
-    }
-    outln!(
-        "allowed |dx| = {} m, |dy| = {} m, |dz| = {} m; method {}",
-        allowed.0[0],
-        allowed.0[1],
-        allowed.0[2],
-        method.name()
-    );
-    for (i, (c, r)) in configs.iter().zip(&results).enumerate() {
-        outln!(
-            "\nconfiguration {i}{}:",
-            if c.within_limits {
-                ""
-            } else {
-                " (outside joint limits)"
-            }
-        );
-        out!("{}", solutions_table(&chain, &u, std::slice::from_ref(c)));
-        let mut rows = vec![{
-            let mut h = vec!["axis".to_string(), "sum |da/dq|".into()];
-            h.extend((0..chain.dof()).map(|j| format!("d{}", joint_label(&chain, &u, j))));
-            h.push("corners outside".into());
-            h
-        }];
-        for (ax, ct) in r.tolerances.axes.iter().zip(&r.corners) {
-            let mut row = vec![ax.axis.to_string(), format!("{:.7}", ax.sum)];
-            row.extend(
-                ax.joints
-                    .iter()
-                    .enumerate()
-                    .map(|(j, t)| tol_text(&chain, &u, j, *t)),
-            );
-            row.push(format!("{} of {}", ct.outside, ct.corners.len()));
-            rows.push(row);
-        }
-        let mut row = vec!["all".to_string(), String::new()];
-        row.extend(
-            r.tolerances
-                .combined
-                .iter()
-                .enumerate()
-                .map(|(j, t)| tol_text(&chain, &u, j, *t)),
-        );
-        row.push(format!(
-            "{} of {}",
-            r.combined_corners.iter().map(|t| t.outside).sum::<usize>(),
-            r.combined_corners
-                .iter()
-                .map(|t| t.corners.len())
-                .sum::<usize>()
+        return print_json(&commands::tolerance_json(
+            &chain, method, &configs, &results,
         ));
-        rows.push(row);
-        out!("{}", table(&rows, 2));
     }
+    out!(
+        "{}",
+        commands::tolerance_text(&chain, &args.units(), &allowed, method, &configs, &results)
+    );
     Ok(())
-}
-
-fn tol_text(chain: &Chain, u: &DisplayUnits, j: usize, t: tolerance::JointTolerance) -> String {
-    match t.value() {
-        Some(v) => joint_text(chain, u, j, v, 1),
-        None => "unconstrained".into(),
-    }
 }
 
 fn analyze_cmd(config: Option<PathBuf>, out: &std::path::Path, json: bool) -> Result<()> {

@@ -1,0 +1,254 @@
+//! Text and JSON of the single commands: `info`, `fk`, `ik` and `tolerance`.
+//!
+//! Text uses the given display units and labels every column; JSON is SI and names its units.
+
+use super::{Ctx, table};
+use crate::analyze::MethodResult;
+use crate::chain::Chain;
+use crate::fk;
+use crate::ik::IkSolution;
+use crate::screw::Pose;
+use crate::tolerance::{Allowed, Method};
+use crate::units::DisplayUnits;
+use crate::verify::CornerTable;
+use serde_json::{Value, json};
+use std::fmt::Write as _;
+
+fn joint_names(chain: &Chain) -> Vec<&str> {
+    chain.joints.iter().map(|j| j.name.as_str()).collect()
+}
+
+fn joint_units(chain: &Chain) -> Vec<&'static str> {
+    chain.joints.iter().map(|j| j.kind.si_unit()).collect()
+}
+
+/// The chain as a table: joints, types, axes, limits, screw axes, and the home pose.
+pub fn chain_text(chain: &Chain, u: &DisplayUnits) -> String {
+    let mut out = format!(
+        "robot '{}', chain {} -> {}: {} joints, {}\n",
+        chain.robot_name,
+        chain.base_link,
+        chain.tip_link,
+        chain.dof(),
+        chain.type_string()
+    );
+    let mut rows = vec![vec![
+        "#".to_string(),
+        "joint".into(),
+        "type".into(),
+        "axis (joint frame)".into(),
+        "lower".into(),
+        "upper".into(),
+        "unit".into(),
+        "screw axis S = (w; v) in base frame, v in m".into(),
+    ]];
+    for (i, (j, s)) in chain.joints.iter().zip(&chain.screws).enumerate() {
+        let lim =
+            |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{:.4}", u.joint(j.kind, v)));
+        rows.push(vec![
+            (i + 1).to_string(),
+            j.name.clone(),
+            format!("{:?}", j.kind).to_lowercase(),
+            format!(
+                "({:.4}, {:.4}, {:.4})",
+                j.axis_local.x, j.axis_local.y, j.axis_local.z
+            ),
+            lim(j.limits.map(|l| l.lower)),
+            lim(j.limits.map(|l| l.upper)),
+            u.joint_label(j.kind).to_string(),
+            format!(
+                "({:.4}, {:.4}, {:.4}; {:.4}, {:.4}, {:.4})",
+                s.w.x, s.w.y, s.w.z, s.v.x, s.v.y, s.v.z
+            ),
+        ]);
+    }
+    out.push_str(&table(&rows, 2));
+    out.push_str(&pose_text(
+        "home pose M of the tool frame (q = 0)",
+        &chain.home,
+        u,
+    ));
+    out
+}
+
+/// The chain in JSON (SI): joints with limits and space screw axes, and the home pose `M`.
+pub fn chain_json(chain: &Chain) -> Value {
+    let joints: Vec<Value> = chain
+        .joints
+        .iter()
+        .zip(&chain.screws)
+        .map(|(j, s)| {
+            json!({
+                "name": j.name, "type": j.kind, "unit": j.kind.si_unit(), "child_link": j.child_link,
+                "axis_local": [j.axis_local.x, j.axis_local.y, j.axis_local.z],
+                "limits": j.limits,
+                "screw_axis_space": {"w": [s.w.x, s.w.y, s.w.z], "v": [s.v.x, s.v.y, s.v.z]},
+            })
+        })
+        .collect();
+    let m = chain.home.to_homogeneous();
+    let rows: Vec<Vec<f64>> = (0..4)
+        .map(|r| (0..4).map(|c| m[(r, c)]).collect())
+        .collect();
+    json!({
+        "robot": chain.robot_name, "base_link": chain.base_link, "tip_link": chain.tip_link,
+        "types": chain.type_string(), "joints": joints, "home_pose": rows,
+        "conventions": "screw axes angular first (w, v), base frame, at q = 0; SI units",
+    })
+}
+
+/// A pose as text: position (m), rotation matrix, and URDF rpy in the display angle unit.
+pub fn pose_text(title: &str, t: &Pose, u: &DisplayUnits) -> String {
+    let p = t.translation.vector;
+    let mut out = format!(
+        "{title}:\n  position ({:.6}, {:.6}, {:.6}) m\n",
+        p.x, p.y, p.z
+    );
+    let r = t.rotation.matrix();
+    for i in 0..3 {
+        let _ = writeln!(
+            out,
+            "  rotation [{:>10.6} {:>10.6} {:>10.6}]",
+            r[(i, 0)],
+            r[(i, 1)],
+            r[(i, 2)]
+        );
+    }
+    let (roll, pitch, yaw) = t.rotation.euler_angles();
+    let _ = writeln!(
+        out,
+        "  rpy (fixed axes, URDF) ({:.6}, {:.6}, {:.6}) {}",
+        u.angle(roll),
+        u.angle(pitch),
+        u.angle(yaw),
+        u.angle_label()
+    );
+    out
+}
+
+/// The result of `fk` in JSON: joint values, position (m) and rotation rows.
+pub fn pose_json(q: &[f64], t: &Pose) -> Value {
+    let m = t.to_homogeneous();
+    let rows: Vec<Vec<f64>> = (0..3)
+        .map(|r| (0..3).map(|c| m[(r, c)]).collect())
+        .collect();
+    let p = t.translation.vector;
+    json!({"q": q, "position_m": [p.x, p.y, p.z], "rotation": rows})
+}
+
+/// IK solutions as a table: one row per branch with limits flag, iterations and residual.
+pub fn solutions_text(chain: &Chain, u: &DisplayUnits, sols: &[IkSolution]) -> String {
+    let c = Ctx::of_chain(chain, *u);
+    let mut h = vec!["branch".to_string()];
+    h.extend((0..c.n()).map(|j| c.joint_label(j)));
+    h.extend(["in limits".into(), "iterations".into(), "residual".into()]);
+    let mut rows = vec![h];
+    for (i, s) in sols.iter().enumerate() {
+        let mut r = vec![i.to_string()];
+        r.extend(s.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
+        r.push(if s.within_limits {
+            "yes".into()
+        } else {
+            "NO".into()
+        });
+        r.push(s.iterations.to_string());
+        r.push(format!("{:.1e}", s.residual));
+        rows.push(r);
+    }
+    table(&rows, 2)
+}
+
+/// IK solutions in JSON, with joint names and units.
+pub fn solutions_json(chain: &Chain, sols: &[IkSolution]) -> Value {
+    json!({"joint_names": joint_names(chain), "joint_units": joint_units(chain), "solutions": sols})
+}
+
+/// The allowed joint errors of each configuration as text, with the corner check's counts.
+pub fn tolerance_text(
+    chain: &Chain,
+    u: &DisplayUnits,
+    allowed: &Allowed,
+    method: Method,
+    configs: &[IkSolution],
+    results: &[MethodResult],
+) -> String {
+    let c = Ctx::of_chain(chain, *u);
+    let mut out = format!(
+        "allowed |dx| = {} m, |dy| = {} m, |dz| = {} m; method {}\n",
+        allowed.0[0],
+        allowed.0[1],
+        allowed.0[2],
+        method.name()
+    );
+    let count = |ts: &[CornerTable]| {
+        format!(
+            "{} of {}",
+            ts.iter().map(|t| t.outside).sum::<usize>(),
+            ts.iter().map(|t| t.corners.len()).sum::<usize>()
+        )
+    };
+    for (i, (cfg, r)) in configs.iter().zip(results).enumerate() {
+        let flag = if cfg.within_limits {
+            ""
+        } else {
+            " (outside joint limits)"
+        };
+        let _ = writeln!(out, "\nconfiguration {i}{flag}:");
+        out.push_str(&solutions_text(chain, u, std::slice::from_ref(cfg)));
+        let mut h = vec!["axis".to_string(), "sum |da/dq|".into()];
+        h.extend((0..c.n()).map(|j| format!("d{}", c.joint_label(j))));
+        h.push("corners outside".into());
+        let mut rows = vec![h];
+        for (ax, ct) in r.tolerances.axes.iter().zip(&r.corners) {
+            let mut row = vec![ax.axis.to_string(), format!("{:.7}", ax.sum)];
+            row.extend(ax.joints.iter().enumerate().map(|(j, t)| c.tol(j, *t)));
+            row.push(count(std::slice::from_ref(ct)));
+            rows.push(row);
+        }
+        let mut row = vec!["all".to_string(), String::new()];
+        row.extend(
+            r.tolerances
+                .combined
+                .iter()
+                .enumerate()
+                .map(|(j, t)| c.tol(j, *t)),
+        );
+        row.push(count(&r.combined_corners));
+        rows.push(row);
+        out.push_str(&table(&rows, 2));
+    }
+    out
+}
+
+/// The allowed joint errors of each configuration in JSON (SI; null = unconstrained).
+pub fn tolerance_json(
+    chain: &Chain,
+    method: Method,
+    configs: &[IkSolution],
+    results: &[MethodResult],
+) -> Value {
+    let sols: Vec<Value> = configs
+        .iter()
+        .zip(results)
+        .map(|(c, r)| {
+            let p = fk::tool_point(chain, &c.q);
+            json!({
+                "q": c.q, "within_limits": c.within_limits, "position_m": [p.x, p.y, p.z],
+                "per_axis": r.tolerances.axes.iter().map(|a| json!({
+                    "axis": a.axis, "allowed_m": a.allowed, "sum_abs_derivatives": a.sum,
+                    "joint_errors": a.joints,
+                })).collect::<Vec<_>>(),
+                "all_axes": r.tolerances.combined,
+                "corners_outside": r.corners.iter().map(|t| t.outside).collect::<Vec<_>>(),
+                "corner_max_excess_m": r.corners.iter().map(CornerTable::max_excess).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "method": method.name(),
+        "joint_names": joint_names(chain),
+        "joint_units": joint_units(chain),
+        "units": "joint values and joint errors in joint_units (rad or m); lengths in m; null = unconstrained",
+        "solutions": sols,
+    })
+}

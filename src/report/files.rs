@@ -1,0 +1,198 @@
+//! The output files of `chainacc analyze`: CSV, JSON, and writing them all or none.
+
+use super::{Ctx, ctx};
+use crate::analyze::{Analysis, PointAnalysis, TrajectoryAnalysis};
+use crate::error::{Error, Result};
+use crate::tolerance::{AXES, JointTolerance};
+use std::path::{Path, PathBuf};
+
+/// The CSV of one trajectory: path parameter, tool point, joints, and every per-axis tolerance.
+pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
+    let c = ctx(a);
+    let n = a.chain.joints.len();
+    let lu = c.lu();
+    let unit = |j: usize| if c.rot[j] { c.u.angle_label() } else { lu };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut h = vec![
+        "u".to_string(),
+        format!("s_{lu}"),
+        format!("x_{lu}"),
+        format!("y_{lu}"),
+        format!("z_{lu}"),
+    ];
+    h.extend((0..n).map(|j| format!("{}_{}", a.chain.joints[j], unit(j))));
+    h.push("within_limits".into());
+    for m in &a.methods {
+        for axis in AXES.iter().chain(["all"].iter()) {
+            h.extend(
+                (0..n)
+                    .map(|j| format!("tol_{}_{axis}_{}_{}", m.name(), a.chain.joints[j], unit(j))),
+            );
+        }
+    }
+    w.write_record(&h).map_err(csv_err)?;
+    for s in &t.samples {
+        let mut r = vec![format!("{:.6}", s.u), c.len(s.s)];
+        r.extend(s.position.iter().map(|&v| c.len(v)));
+        r.extend(s.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
+        r.push(s.within_limits.to_string());
+        for tol in &s.tolerances {
+            for ax in &tol.axes {
+                r.extend(
+                    ax.joints
+                        .iter()
+                        .enumerate()
+                        .map(|(j, &v)| csv_tol(&c, j, v)),
+                );
+            }
+            r.extend(
+                tol.combined
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &v)| csv_tol(&c, j, v)),
+            );
+        }
+        w.write_record(&r).map_err(csv_err)?;
+    }
+    w.into_inner()
+        .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
+}
+
+/// An unconstrained tolerance is an empty CSV cell (never inf or NaN).
+fn csv_tol(c: &Ctx, j: usize, t: JointTolerance) -> String {
+    match t {
+        JointTolerance::Limited(_) => c.tol(j, t),
+        JointTolerance::Unconstrained => String::new(),
+    }
+}
+
+/// The corner tables of one point as CSV: one row per method, axis and corner.
+pub fn corners_csv(a: &Analysis, p: &PointAnalysis) -> Result<Vec<u8>> {
+    let c = ctx(a);
+    let n = a.chain.joints.len();
+    let lu = c.lu();
+    let unit = |j: usize| if c.rot[j] { c.u.angle_label() } else { lu };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut h = vec!["method".to_string(), "errors_of".into(), "axis".into()];
+    h.extend((0..n).map(|j| format!("sign_{}", a.chain.joints[j])));
+    h.extend((0..n).map(|j| format!("{}_{}", a.chain.joints[j], unit(j))));
+    h.extend([
+        format!("value_{lu}"),
+        format!("lower_{lu}"),
+        format!("upper_{lu}"),
+        "inside".into(),
+        "excess_m".into(),
+    ]);
+    w.write_record(&h).map_err(csv_err)?;
+    let q = &p.branches[p.chosen].q;
+    for m in &p.results {
+        let tables = m
+            .corners
+            .iter()
+            .map(|t| (t.axis, t))
+            .chain(m.combined_corners.iter().map(|t| ("all", t)));
+        for (errors_of, t) in tables {
+            for corner in &t.corners {
+                let mut r = vec![
+                    m.tolerances.method.name().to_string(),
+                    errors_of.to_string(),
+                    t.axis.to_string(),
+                ];
+                r.extend(corner.signs.iter().map(|&s| {
+                    if s > 0 {
+                        "+".to_string()
+                    } else {
+                        "-".to_string()
+                    }
+                }));
+                r.extend((0..n).map(|j| c.q(j, q[j] + f64::from(corner.signs[j]) * t.dq[j])));
+                r.extend([
+                    c.len(corner.value),
+                    c.len(t.lower),
+                    c.len(t.upper),
+                    corner.inside.to_string(),
+                ]);
+                r.push(format!("{:.3e}", corner.excess));
+                w.write_record(&r).map_err(csv_err)?;
+            }
+        }
+    }
+    w.into_inner()
+        .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
+}
+
+fn csv_err(e: csv::Error) -> Error {
+    Error::InvalidInput(format!("CSV: {e}"))
+}
+
+/// The JSON summary (SI units throughout).
+pub fn summary_json(a: &Analysis, config_name: &str, config_text: &str) -> Result<Vec<u8>> {
+    let v = serde_json::json!({
+        "tool": "chainacc",
+        "version": env!("CARGO_PKG_VERSION"),
+        "config": config_name,
+        "units": "SI: lengths in m, angles and revolute joint values in rad, prismatic joint values in m; null tolerance = unconstrained",
+        "analysis": a,
+        "config_text": config_text,
+    });
+    serde_json::to_vec_pretty(&v).map_err(|e| Error::InvalidInput(format!("JSON: {e}")))
+}
+
+/// Every output file of an analysis: `(file name, contents)`.
+pub fn output_files(
+    a: &Analysis,
+    config_name: &str,
+    config_text: &str,
+) -> Result<Vec<(String, Vec<u8>)>> {
+    let mut files = vec![(
+        "summary.json".to_string(),
+        summary_json(a, config_name, config_text)?,
+    )];
+    for p in &a.points {
+        files.push((format!("{}_corners.csv", p.name), corners_csv(a, p)?));
+    }
+    for t in &a.trajectories {
+        files.push((format!("{}.csv", t.name), trajectory_csv(a, t)?));
+    }
+    Ok(files)
+}
+
+/// Writes every file into `dir` so that a failure leaves no partial file: each is written to a
+/// temporary name in `dir` first, and only when all are complete are they renamed into place.
+///
+/// # Returns
+/// The paths written.
+pub fn write_atomically(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| Error::Io { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let mut temps: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let result = (|| {
+        for (name, bytes) in files {
+            let final_path = dir.join(name);
+            let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+            temps.push((tmp.clone(), final_path));
+            let mut f = std::fs::File::create(&tmp).map_err(io(&tmp))?;
+            std::io::Write::write_all(&mut f, bytes).map_err(io(&tmp))?;
+            f.sync_all().map_err(io(&tmp))?;
+        }
+        // A folder in the way would make its rename fail after the others were done.
+        for (_, fin) in &temps {
+            if fin.is_dir() {
+                return Err(io(fin)(std::io::ErrorKind::IsADirectory.into()));
+            }
+        }
+        for (tmp, fin) in &temps {
+            std::fs::rename(tmp, fin).map_err(io(fin))?;
+        }
+        Ok(temps.iter().map(|(_, f)| f.clone()).collect())
+    })();
+    if result.is_err() {
+        for (tmp, _) in &temps {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+    result
+}
