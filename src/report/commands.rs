@@ -2,7 +2,7 @@
 //!
 //! Text uses the given display units and labels every column; JSON is SI and names its units.
 
-use super::{Ctx, table};
+use super::{Ctx, branch_rows, table};
 use crate::analyze::MethodResult;
 use crate::chain::Chain;
 use crate::fk;
@@ -138,24 +138,7 @@ pub fn pose_json(q: &[f64], t: &Pose) -> Value {
 
 /// IK solutions as a table: one row per branch with limits flag, iterations and residual.
 pub fn solutions_text(chain: &Chain, u: &DisplayUnits, sols: &[IkSolution]) -> String {
-    let c = Ctx::of_chain(chain, *u);
-    let mut h = vec!["branch".to_string()];
-    h.extend((0..c.n()).map(|j| c.joint_label(j)));
-    h.extend(["in limits".into(), "iterations".into(), "residual".into()]);
-    let mut rows = vec![h];
-    for (i, s) in sols.iter().enumerate() {
-        let mut r = vec![i.to_string()];
-        r.extend(s.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
-        r.push(if s.within_limits {
-            "yes".into()
-        } else {
-            "NO".into()
-        });
-        r.push(s.iterations.to_string());
-        r.push(format!("{:.1e}", s.residual));
-        rows.push(r);
-    }
-    table(&rows, 2)
+    table(&branch_rows(&Ctx::of_chain(chain, *u), sols, None), 2)
 }
 
 /// IK solutions in JSON, with joint names and units.

@@ -6,6 +6,7 @@
 //! and says so.
 
 use crate::analyze::Analysis;
+use crate::ik::IkSolution;
 use crate::tolerance::{JointTolerance, Method};
 use crate::units::{AngleUnit, DisplayUnits, LengthUnit};
 use std::fmt::Write as _;
@@ -145,4 +146,33 @@ pub(crate) fn signs_text(s: &[i8]) -> String {
         .map(|&v| if v > 0 { "+" } else { "-" })
         .collect::<Vec<_>>()
         .join(",")
+}
+
+/// One row per IK branch: joint values, limits flag, iterations, residual (m); `chosen` is starred.
+pub(crate) fn branch_rows(c: &Ctx, sols: &[IkSolution], chosen: Option<usize>) -> Vec<Vec<String>> {
+    let mut h = vec!["branch".to_string()];
+    h.extend((0..c.n()).map(|j| c.joint_label(j)));
+    h.extend([
+        "in limits".into(),
+        "iterations".into(),
+        "residual [m]".into(),
+    ]);
+    let mut rows = vec![h];
+    for (i, s) in sols.iter().enumerate() {
+        let mut r = vec![if chosen == Some(i) {
+            format!("* {i}")
+        } else {
+            i.to_string()
+        }];
+        r.extend(s.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
+        r.push(if s.within_limits {
+            "yes".into()
+        } else {
+            "NO".into()
+        });
+        r.push(s.iterations.to_string());
+        r.push(format!("{:.1e}", s.residual));
+        rows.push(r);
+    }
+    rows
 }

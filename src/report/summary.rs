@@ -1,6 +1,6 @@
 //! The terminal summary of `chainacc analyze`.
 
-use super::{Ctx, ctx, method_title, signs_text, table};
+use super::{Ctx, branch_rows, ctx, method_title, signs_text, table};
 use crate::analyze::{Analysis, MethodResult, PointAnalysis, TrajectoryAnalysis};
 use crate::tolerance::{JointTolerance, Method, Tolerances};
 use crate::verify::CornerTable;
@@ -42,7 +42,6 @@ pub fn summary(a: &Analysis, config_name: &str) -> String {
 }
 
 fn point_summary(c: &Ctx, p: &PointAnalysis, out: &mut String) {
-    let n = c.n();
     let _ = writeln!(
         out,
         "\n== Point {} at ({}, {}, {}) {} ==",
@@ -57,32 +56,7 @@ fn point_summary(c: &Ctx, p: &PointAnalysis, out: &mut String) {
         "Inverse kinematics (Newton-Raphson, multi-start): {} branches",
         p.branches.len()
     );
-    let mut rows = vec![{
-        let mut h = vec!["branch".to_string()];
-        h.extend((0..n).map(|j| c.joint_label(j)));
-        h.extend([
-            "in limits".into(),
-            "iterations".into(),
-            format!("residual [{}]", "m"),
-        ]);
-        h
-    }];
-    for (i, b) in p.branches.iter().enumerate() {
-        let mut r = vec![if i == p.chosen {
-            format!("* {i}")
-        } else {
-            i.to_string()
-        }];
-        r.extend(b.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
-        r.push(if b.within_limits {
-            "yes".into()
-        } else {
-            "NO".into()
-        });
-        r.push(b.iterations.to_string());
-        r.push(format!("{:.1e}", b.residual));
-        rows.push(r);
-    }
+    let rows = branch_rows(c, &p.branches, Some(p.chosen));
     out.push_str(&table(&rows, 2));
     let _ = writeln!(out, "  (* = the analysed branch)");
     let q = &p.branches[p.chosen].q;
