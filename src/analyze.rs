@@ -138,6 +138,15 @@ pub struct TrajectoryAnalysis {
 ///
 /// # Errors
 /// Any config, URDF, IK or tolerance error, naming the point or trajectory it concerns.
+///
+/// # Example
+/// ```
+/// let cfg = chainacc::config::LoadedConfig::bundled().unwrap();
+/// let a = chainacc::analyze::run(&cfg).unwrap();
+/// assert_eq!(a.points[0].branches.len(), 4);
+/// assert_eq!(a.trajectories.len(), 3);
+/// println!("{}", chainacc::report::summary(&a, &cfg.name()));
+/// ```
 pub fn run(cfg: &LoadedConfig) -> Result<Analysis> {
     let chain = cfg.load_chain()?;
     let c = &cfg.config;

@@ -43,6 +43,16 @@ pub fn tool_point(chain: &Chain, q: &[f64]) -> Vector3<f64> {
 /// This is the textbook homogeneous-transform chain of the paper's eq. 13, computed from the
 /// joints' own frames rather than from the screw axes; it agrees with [`tool_pose`] to rounding and
 /// serves as an independent check of the screw axes and `M`.
+///
+/// # Example
+/// ```
+/// use chainacc::{fk, urdf};
+/// let chain = urdf::load_chain("robots/puma560.urdf", &Default::default()).unwrap();
+/// let q = [0.1, -0.4, 0.7, 1.0, -0.5, 0.3];
+/// let a = fk::tool_pose(&chain, &q).to_homogeneous();
+/// let b = fk::frame_chaining(&chain, &q).to_homogeneous();
+/// approx::assert_relative_eq!(a, b, epsilon = 1e-12);
+/// ```
 pub fn frame_chaining(chain: &Chain, q: &[f64]) -> Pose {
     let mut t = Pose::identity();
     for (j, &qi) in chain.joints.iter().zip(q) {

@@ -136,6 +136,16 @@ pub fn solve(
 ///
 /// # Errors
 /// [`Error::IkNotConverged`] when no start converges.
+///
+/// # Example
+/// ```
+/// use chainacc::{ik, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let target = ik::Target::Position(nalgebra::Vector3::new(-0.25, 1.5, 1.5));
+/// let branches = ik::solve_all(&chain, &target, &Default::default()).unwrap();
+/// assert_eq!(branches.len(), 4); // the paper's point has four solutions
+/// assert!(branches.iter().all(|b| b.residual < 1e-12 && b.within_limits));
+/// ```
 pub fn solve_all(chain: &Chain, target: &Target, options: &IkOptions) -> Result<Vec<IkSolution>> {
     check_target(target)?;
     let mut ws = Workspace::new(chain);

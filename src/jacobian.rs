@@ -48,7 +48,19 @@ impl Workspace {
     }
 
     /// The tool point `p(q)` (m, base frame) of the last [`Workspace::update`].
-    pub fn point(&self) -> Vector3<f64> {
+    ///
+/// # Example
+/// ```
+/// use chainacc::{fk, jacobian, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let q = [0.3, -0.2, 0.9];
+/// let jp = jacobian::point(&chain, &q);
+/// // Compare column 2 with a central difference of the tool point.
+/// let h = 1e-6;
+/// let fd = (fk::tool_point(&chain, &[0.3, -0.2, 0.9 + h]) - fk::tool_point(&chain, &[0.3, -0.2, 0.9 - h])) / (2.0 * h);
+/// approx::assert_relative_eq!(jp.column(2).into_owned(), fd, epsilon = 1e-8);
+/// ```
+pub fn point(&self) -> Vector3<f64> {
         self.pose.translation.vector
     }
 
@@ -84,6 +96,19 @@ pub fn space(chain: &Chain, q: &[f64]) -> Matrix6xX<f64> {
 }
 
 /// The 6 x n body Jacobian `J_b(q) = Ad_{T(q)^-1} J_s(q)`, angular rows first, tool-frame axes.
+///
+/// # Example
+/// ```
+/// use chainacc::{jacobian, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let q = [0.3, -0.2, 0.9];
+/// // The angular rows of the body Jacobian are those of the space Jacobian seen from the tool.
+/// let jb = jacobian::body(&chain, &q);
+/// let js = jacobian::space(&chain, &q);
+/// let r = chainacc::fk::tool_pose(&chain, &q).rotation;
+/// let w_space = r * jb.fixed_view::<3, 3>(0, 0);
+/// approx::assert_relative_eq!(w_space, js.fixed_view::<3, 3>(0, 0).into_owned(), epsilon = 1e-14);
+/// ```
 pub fn body(chain: &Chain, q: &[f64]) -> Matrix6xX<f64> {
     let mut ws = Workspace::new(chain);
     ws.update(chain, q);
@@ -105,6 +130,18 @@ pub fn point(chain: &Chain, q: &[f64]) -> Matrix3xX<f64> {
 
 /// The time derivative of the space Jacobian along the joint velocity `qd`:
 /// `dJ_i/dt = sum_{k < i} [J_k, J_i] qd_k` (the Lie bracket of columns; Lynch & Park, exercise 5.x).
+///
+/// # Example
+/// ```
+/// use chainacc::{jacobian, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let (q, qd) = ([0.3, -0.2, 0.9], [0.5, -1.0, 2.0]);
+/// let h = 1e-6;
+/// let plus: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + h * b).collect();
+/// let minus: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a - h * b).collect();
+/// let fd = (jacobian::space(&chain, &plus) - jacobian::space(&chain, &minus)) / (2.0 * h);
+/// approx::assert_relative_eq!(jacobian::space_dot(&chain, &q, &qd), fd, epsilon = 1e-8);
+/// ```
 pub fn space_dot(chain: &Chain, q: &[f64], qd: &[f64]) -> Matrix6xX<f64> {
     let mut ws = Workspace::new(chain);
     ws.update(chain, q);

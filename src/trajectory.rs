@@ -42,6 +42,16 @@ pub enum PathPoint {
 /// # Errors
 /// Fewer than 2 samples or more than [`crate::config::MAX_SAMPLES`], fewer than 2 path points,
 /// points of the wrong length, or a path of zero length.
+///
+/// # Example
+/// ```
+/// use chainacc::trajectory::{PathPoint, PathSpec, sample};
+/// use nalgebra::Vector3;
+/// let ab = PathSpec::Cartesian(vec![Vector3::new(-0.5, 1.5, 1.5), Vector3::new(0.0, 1.5, 1.5)]);
+/// let w = sample(&ab, 11).unwrap();
+/// assert_eq!(w.len(), 11);
+/// assert_eq!(w[5].at, PathPoint::Position(Vector3::new(-0.25, 1.5, 1.5)));
+/// ```
 pub fn sample(path: &PathSpec, samples: usize) -> Result<Vec<Waypoint>> {
     if samples < 2 {
         return Err(Error::InvalidInput(format!(
@@ -147,6 +157,18 @@ pub fn first_solution(
 ///
 /// # Errors
 /// When a sample does not converge: the sample's index and position, and the IK error.
+///
+/// # Example
+/// ```
+/// use chainacc::trajectory::{BranchChoice, follow};
+/// use chainacc::urdf;
+/// use nalgebra::Vector3;
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let targets: Vec<_> = (0..=10).map(|k| Vector3::new(-0.5 + 0.05 * k as f64, 1.5, 1.5)).collect();
+/// let seed = BranchChoice::Seed(vec![0.26, 0.64, -1.37]);
+/// let sols = follow(&chain, &targets, &seed, &Default::default()).unwrap();
+/// assert!(chainacc::trajectory::largest_step(&sols.iter().map(|s| s.q.clone()).collect::<Vec<_>>()) < 0.1);
+/// ```
 pub fn follow(
     chain: &Chain,
     targets: &[Vector3<f64>],

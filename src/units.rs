@@ -61,6 +61,14 @@ pub struct Quantity {
 
 impl Quantity {
     /// Parses `"1.5"`, `"7.5 mm"`, `"7.5mm"`, `"-79 deg"`.
+    ///
+    /// # Example
+    /// ```
+    /// use chainacc::units::{Dimension, Quantity};
+    /// let q = Quantity::parse("7.5 mm").unwrap();
+    /// assert_eq!(q.to_si(Dimension::Length, "allowed.x").unwrap(), 0.0075);
+    /// assert!(Quantity::parse("7.5 mm").unwrap().to_si(Dimension::Angle, "seed").is_err());
+    /// ```
     pub fn parse(text: &str) -> std::result::Result<Self, String> {
         let t = text.trim();
         let split = t

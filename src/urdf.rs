@@ -45,6 +45,22 @@ pub fn load_chain(path: impl AsRef<Path>, spec: &ChainSpec) -> Result<Chain> {
 }
 
 /// Builds the chain from URDF text; `origin` names the text in messages (a file name).
+///
+/// # Example
+/// ```
+/// use chainacc::urdf::{ChainSpec, chain_from_str};
+/// let text = r#"<robot name="slider">
+///   <link name="base"/><link name="carriage"/>
+///   <joint name="x" type="prismatic">
+///     <parent link="base"/><child link="carriage"/>
+///     <axis xyz="2 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/>
+///   </joint>
+/// </robot>"#;
+/// let chain = chain_from_str(text, "slider.urdf", &ChainSpec::default()).unwrap();
+/// assert_eq!(chain.type_string(), "T");
+/// // The axis is normalised: the screw axis is (0, 0, 0; 1, 0, 0).
+/// assert_eq!(chain.screws[0].v, nalgebra::Vector3::x());
+/// ```
 pub fn chain_from_str(text: &str, origin: &str, spec: &ChainSpec) -> Result<Chain> {
     let robot = parse_robot(text, origin)?;
     let doc = Located { text, origin };

@@ -58,6 +58,17 @@ impl CornerTable {
 /// # Errors
 /// [`Error::InvalidInput`] for lengths that do not match the chain, a chain of more than
 /// [`MAX_CORNER_JOINTS`] joints, or a negative or non-finite `dq` or `allowed`.
+///
+/// # Example
+/// ```
+/// use chainacc::{urdf, verify};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let q: Vec<f64> = [15.123148, 36.939668, -78.679049f64].iter().map(|d| d.to_radians()).collect();
+/// let dq = [0.3215568f64.to_radians(); 3];
+/// let z = verify::corner_table(&chain, &q, &dq, 2, 0.0125).unwrap();
+/// assert_eq!(z.corners.len(), 8);
+/// assert_eq!(z.outside, 2); // the paper's Table 3: two corners fail
+/// ```
 pub fn corner_table(
     chain: &Chain,
     q: &[f64],
