@@ -24,11 +24,24 @@ allowed:
 # equal-errors is the paper's eq. 16; equal-effects gives each joint the same share of the error.
 methods: [equal-errors, equal-effects]
 
+# Beyond the paper: also find, by bisection, the largest tolerances for which the worst error over
+# the whole joint-error box (corners, edges and inside) stays within the allowed errors, and the
+# ones proven by a second-order bound. The first-order values fail at some corners (Table 3).
+certify: true
+
+# Also compare equal errors with the allocation that allows the largest box of joint errors, and
+# estimate by Monte Carlo how many tool points land inside the limits. `corners` puts each joint at
+# -dq or +dq (full-size systematic offsets): the case the corner check describes; with `uniform`
+# the first-order failures, slivers at the corners, are too rare to see.
+allocation: {}
+monte_carlo: { samples: 100000, seed: 1, distribution: corners }
+
 points:
   - name: P0
     position: [-0.25, 1.50, 1.50]
     # The paper analyses the branch (15.123, 36.940, -78.679) deg; start Newton-Raphson near it.
     seed: ["15 deg", "37 deg", "-79 deg"]
+    all_branches: true             # also tabulate the four branches and name the most tolerant
 
 # The paper's Fig. 4 moves P along AB (parallel to Ox), CD (parallel to Oy) and DE (parallel to
 # Oz) but does not print the end points. These are 0.5 m long; AB and CD pass through P0 and DE
@@ -44,6 +57,7 @@ trajectories:
     line: { from: [-0.50, 1.50, 1.50], to: [0.00, 1.50, 1.50] }
     samples: 51
     seed: ["15 deg", "37 deg", "-79 deg"]   # the paper's branch at the first sample
+    all_branches: true             # follow AB from every branch too
   - name: CD
     line: { from: [-0.25, 1.05, 1.50], to: [-0.25, 1.55, 1.50] }
     samples: 51

@@ -5,15 +5,18 @@
 //! each sample and the allowed joint errors along the path (the paper's Figs. 5-10). The result
 //! is a plain data structure; [`crate::report`] turns it into text, CSV and JSON.
 
+use crate::allocation::{self, Comparison, Constraints};
+use crate::certify::{self, Certified, CertifyOptions};
 use crate::chain::Chain;
 use crate::config::{LoadedConfig, TrajectoryConfig};
 use crate::error::{Error, Result};
 use crate::ik::{self, IkOptions, IkSolution, Target};
 use crate::jacobian;
-use crate::tolerance::{self, Allowed, Method, Tolerances};
+use crate::tolerance::{self, Allowed, JointTolerance, Method, Tolerances};
 use crate::trajectory::{self, BranchChoice, PathPoint, PathSpec};
 use crate::units::DisplayUnits;
 use crate::verify::{self, CornerTable};
+use crate::yield_mc::{self, YieldOptions, YieldReport};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -85,6 +88,9 @@ pub struct MethodResult {
     pub corners: Vec<CornerTable>,
     /// Corner tables of x, y and z with the combined (all axes at once) joint errors.
     pub combined_corners: Vec<CornerTable>,
+    /// Tolerances that really hold, when asked for: the largest scale of this method's combined
+    /// allocation whose whole-box worst case stays within the limits.
+    pub certified: Option<Certified>,
 }
 
 /// One analysed point.
@@ -100,6 +106,50 @@ pub struct PointAnalysis {
     pub chosen: usize,
     /// One entry per method.
     pub results: Vec<MethodResult>,
+    /// With `all_branches`: every branch's allowed errors (empty otherwise).
+    pub branch_table: Vec<BranchSummary>,
+    /// With `all_branches`: the branch that allows the largest errors.
+    pub best_branch: Option<usize>,
+    /// With `allocation:`: equal errors, weighted and optimal allocations at the chosen branch.
+    pub allocation: Option<Comparison>,
+    /// With `allocation:` and certification: the optimal allocation's shape scaled so that its
+    /// whole-box worst case holds.
+    pub optimal_certified: Option<Certified>,
+    /// With `monte_carlo:`: the yield of each method's all-axes tolerances (first order and,
+    /// when certified, whole box), and of the optimal allocation.
+    pub yields: Vec<YieldEntry>,
+}
+
+/// The Monte Carlo yield of one set of joint tolerances.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct YieldEntry {
+    /// What the tolerances are, e.g. `equal-errors, first order`.
+    pub label: String,
+    /// The joint-error box half-widths sampled (rad or m).
+    pub dq: Vec<f64>,
+    /// The estimate.
+    pub report: YieldReport,
+}
+
+/// How much error one IK branch allows, at a point or along a whole trajectory.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BranchSummary {
+    /// Index into the sorted list of branches (at the point, or at a trajectory's first sample).
+    pub branch: usize,
+    /// The branch's joint values there (rad or m).
+    pub q: Vec<f64>,
+    /// Whether the branch stays inside the joint limits (at the point, or at every sample).
+    pub within_limits: bool,
+    /// Why the branch could not be followed to the end of the trajectory, if it could not.
+    pub failed: Option<String>,
+    /// Per method: the all-axes allowed error of each joint (the smallest along a trajectory).
+    pub combined: Vec<Vec<JointTolerance>>,
+    /// Per method: `sum_j ln dq_j` of `combined`, the log-volume of the allowed box (`None` when a
+    /// joint is unconstrained).
+    pub log_volume: Vec<Option<f64>>,
+    /// Per method, with certification: the all-axes joint errors that hold over the whole box
+    /// (the smallest along a trajectory).
+    pub whole_box: Vec<Option<Vec<f64>>>,
 }
 
 /// One sample of a trajectory.
@@ -117,6 +167,8 @@ pub struct Sample {
     pub within_limits: bool,
     /// One entry per method.
     pub tolerances: Vec<Tolerances>,
+    /// One entry per method when certification is on (see [`MethodResult::certified`]).
+    pub certified: Vec<Option<Certified>>,
 }
 
 /// One analysed trajectory.
@@ -132,6 +184,10 @@ pub struct TrajectoryAnalysis {
     pub largest_step: f64,
     /// Things the user should know (possible branch switch, samples outside the joint limits).
     pub warnings: Vec<String>,
+    /// With `all_branches`: the path followed from every branch of its first sample.
+    pub branch_table: Vec<BranchSummary>,
+    /// With `all_branches`: the branch that allows the largest errors along the whole path.
+    pub best_branch: Option<usize>,
 }
 
 /// Runs the whole config.
@@ -162,6 +218,15 @@ pub fn run(cfg: &LoadedConfig) -> Result<Analysis> {
     check_names(cfg)?;
     let options = IkOptions::default();
     let scales = c.joint_scale.as_deref();
+    let settings = Settings {
+        allowed,
+        methods: &c.methods,
+        scales,
+        ik: options,
+        certify: c.certify,
+        allocation: c.allocation.as_ref().map(|a| a.weights.clone()),
+        monte_carlo: monte_carlo_options(cfg, &chain)?,
+    };
     // Fail early, once, on a method that cannot be posed (e.g. equal errors on an R-T mix).
     for &m in &c.methods {
         let jp = jacobian::point(&chain, &vec![0.0; chain.dof()]);
@@ -185,10 +250,8 @@ pub fn run(cfg: &LoadedConfig) -> Result<Analysis> {
                 &p.name,
                 Vector3::from(pos),
                 choice,
-                &allowed,
-                &c.methods,
-                scales,
-                &options,
+                &settings,
+                p.all_branches,
             )
             .map_err(|e| cfg.error(format!("point '{}': {e}", p.name)))
         })
@@ -196,7 +259,7 @@ pub fn run(cfg: &LoadedConfig) -> Result<Analysis> {
     let trajectories = c
         .trajectories
         .par_iter()
-        .map(|t| analyse_trajectory(cfg, &chain, t, &allowed, scales, &options))
+        .map(|t| analyse_trajectory(cfg, &chain, t, &settings))
         .collect::<Result<Vec<_>>>()?;
     Ok(Analysis {
         chain: ChainSummary::of(&chain),
@@ -207,6 +270,39 @@ pub fn run(cfg: &LoadedConfig) -> Result<Analysis> {
         points,
         trajectories,
     })
+}
+
+/// The Monte Carlo options of the config, with `sigma` in SI units.
+fn monte_carlo_options(cfg: &LoadedConfig, chain: &Chain) -> Result<Option<YieldOptions>> {
+    let Some(m) = &cfg.config.monte_carlo else {
+        return Ok(None);
+    };
+    use crate::config::DistributionName;
+    let distribution = match (m.distribution, &m.sigma) {
+        (DistributionName::Normal, Some(s)) => yield_mc::Distribution::Normal {
+            sigma: cfg.joints(chain, s, "monte_carlo.sigma")?,
+        },
+        (DistributionName::Normal, None) => {
+            return Err(
+                cfg.error("monte_carlo: distribution normal needs `sigma:` (one per joint)")
+            );
+        }
+        (_, Some(_)) => return Err(cfg.error("monte_carlo.sigma goes with `distribution: normal`")),
+        (DistributionName::Uniform, None) => yield_mc::Distribution::Uniform,
+        (DistributionName::Corners, None) => yield_mc::Distribution::Corners,
+    };
+    if m.samples == 0 || m.samples > yield_mc::MAX_SAMPLES {
+        return Err(cfg.error(format!(
+            "monte_carlo.samples must be between 1 and {}, got {}",
+            yield_mc::MAX_SAMPLES,
+            m.samples
+        )));
+    }
+    Ok(Some(YieldOptions {
+        samples: m.samples,
+        seed: m.seed,
+        distribution,
+    }))
 }
 
 /// Names become file names: they must be unique and safe.
@@ -259,18 +355,40 @@ fn choice(
     }
 }
 
+/// What every point and trajectory of one analysis shares.
+#[derive(Debug, Clone)]
+pub struct Settings<'a> {
+    /// Allowed |dx|, |dy|, |dz| (m).
+    pub allowed: Allowed,
+    /// The rules that share the allowed errors.
+    pub methods: &'a [Method],
+    /// Per-joint scale factors of equal errors.
+    pub scales: Option<&'a [f64]>,
+    /// Inverse-kinematics options.
+    pub ik: IkOptions,
+    /// Whether to certify the tolerances over the whole box.
+    pub certify: bool,
+    /// Compare allocations at points: `Some(weights)` (the weights may be absent).
+    pub allocation: Option<Option<Vec<f64>>>,
+    /// Estimate the yield at points.
+    pub monte_carlo: Option<YieldOptions>,
+}
+
 /// Every branch at `position`, and the allowed errors and corner tables of the chosen one.
-#[allow(clippy::too_many_arguments)]
 pub fn analyse_point(
     chain: &Chain,
     name: &str,
     position: Vector3<f64>,
     choice: BranchChoice,
-    allowed: &Allowed,
-    methods: &[Method],
-    scales: Option<&[f64]>,
-    options: &IkOptions,
+    settings: &Settings,
+    all_branches: bool,
 ) -> Result<PointAnalysis> {
+    let (allowed, methods, scales, options) = (
+        &settings.allowed,
+        settings.methods,
+        settings.scales,
+        &settings.ik,
+    );
     let mut branches = ik::solve_all(chain, &Target::Position(position), options)?;
     let chosen = match choice {
         BranchChoice::Index(i) => {
@@ -300,24 +418,220 @@ pub fn analyse_point(
     let q = branches[chosen].q.clone();
     let results = methods
         .iter()
-        .map(|&m| method_result(chain, &q, allowed, m, scales))
+        .map(|&m| method_result(chain, &q, allowed, m, scales, settings.certify))
         .collect::<Result<Vec<_>>>()?;
+    let branch_table = if all_branches {
+        branches
+            .iter()
+            .enumerate()
+            .map(|(i, b)| summarise_branch(chain, i, std::slice::from_ref(b), settings))
+            .collect::<Result<Vec<_>>>()?
+    } else {
+        Vec::new()
+    };
+    let best_branch = best(&branch_table);
+    let allocation = match &settings.allocation {
+        Some(weights) => {
+            let jp = jacobian::point(chain, &q);
+            let c = Constraints::from_point_jacobian(&jp, settings.allowed.0)?;
+            Some(allocation::compare(&c, weights.as_deref())?)
+        }
+        None => None,
+    };
+    let optimal_certified = match (&allocation, settings.certify) {
+        (Some(cmp), true) => {
+            let shape: Option<Vec<f64>> = cmp.optimal.allocation.dq.iter().copied().collect();
+            match shape {
+                Some(s) => Some(certify::certify(
+                    chain,
+                    &q,
+                    &s,
+                    &settings.allowed,
+                    &CertifyOptions::default(),
+                )?),
+                None => None,
+            }
+        }
+        _ => None,
+    };
+    let yields = match &settings.monte_carlo {
+        Some(opts) => point_yields(
+            chain,
+            &q,
+            &results,
+            allocation.as_ref(),
+            optimal_certified.as_ref(),
+            settings,
+            opts,
+        )?,
+        None => Vec::new(),
+    };
     Ok(PointAnalysis {
         name: name.to_string(),
         position: [position.x, position.y, position.z],
         branches,
         chosen,
         results,
+        branch_table,
+        best_branch,
+        allocation,
+        optimal_certified,
+        yields,
     })
 }
 
-/// Allowed errors at `q` by `method`, with their corner tables.
+/// The yield of every set of tolerances computed at a point. Joints that a set leaves
+/// unconstrained are held at their nominal value.
+fn point_yields(
+    chain: &Chain,
+    q: &[f64],
+    results: &[MethodResult],
+    allocation: Option<&Comparison>,
+    optimal_certified: Option<&Certified>,
+    settings: &Settings,
+    opts: &YieldOptions,
+) -> Result<Vec<YieldEntry>> {
+    let mut sets: Vec<(String, Vec<f64>)> = Vec::new();
+    for r in results {
+        let name = r.tolerances.method.name();
+        let first: Vec<f64> = r
+            .tolerances
+            .combined
+            .iter()
+            .map(|t| t.value().unwrap_or(0.0))
+            .collect();
+        sets.push((format!("{name}, first order"), first));
+        if let Some(c) = &r.certified {
+            sets.push((
+                format!("{name}, whole box"),
+                c.shape.iter().map(|w| w * c.all.sampled).collect(),
+            ));
+            sets.push((
+                format!("{name}, proven"),
+                c.shape.iter().map(|w| w * c.all.proven).collect(),
+            ));
+        }
+    }
+    if let Some(cmp) = allocation {
+        for e in cmp.entries().into_iter().skip(1) {
+            let dq = e.allocation.dq.iter().map(|v| v.unwrap_or(0.0)).collect();
+            sets.push((format!("{} allocation", e.allocation.method), dq));
+        }
+    }
+    if let Some(c) = optimal_certified {
+        sets.push((
+            "optimal allocation, whole box".into(),
+            c.shape.iter().map(|w| w * c.all.sampled).collect(),
+        ));
+    }
+    sets.into_par_iter()
+        .map(|(label, dq)| {
+            let report = yield_mc::yield_estimate(chain, q, &dq, settings.allowed.0, opts)?;
+            Ok(YieldEntry { label, dq, report })
+        })
+        .collect()
+}
+
+/// The allowed errors of one branch along `path` (one configuration for a point): per method, the
+/// smallest all-axes value of each joint over the path.
+fn summarise_branch(
+    chain: &Chain,
+    index: usize,
+    path: &[IkSolution],
+    settings: &Settings,
+) -> Result<BranchSummary> {
+    let per_sample = path
+        .par_iter()
+        .map(|s| {
+            let jp = jacobian::point(chain, &s.q);
+            settings
+                .methods
+                .iter()
+                .map(|&m| {
+                    let t = tolerance::joint_tolerances(
+                        chain,
+                        &jp,
+                        &settings.allowed,
+                        m,
+                        settings.scales,
+                    )?;
+                    let wb = if settings.certify {
+                        certified(chain, &s.q, &t, &settings.allowed)?.map(|c| {
+                            c.shape
+                                .iter()
+                                .map(|w| w * c.all.sampled)
+                                .collect::<Vec<f64>>()
+                        })
+                    } else {
+                        None
+                    };
+                    Ok((t.combined, wb))
+                })
+                .collect::<Result<Vec<_>>>()
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let n = chain.dof();
+    let methods = settings.methods.len();
+    let mut combined = vec![vec![JointTolerance::Unconstrained; n]; methods];
+    let mut whole_box: Vec<Option<Vec<f64>>> = vec![None; methods];
+    for sample in &per_sample {
+        for (mi, (c, wb)) in sample.iter().enumerate() {
+            for j in 0..n {
+                combined[mi][j] = combined[mi][j].min(c[j]);
+            }
+            if settings.certify {
+                whole_box[mi] = match (&whole_box[mi], wb) {
+                    (None, Some(w)) => Some(w.clone()),
+                    (Some(a), Some(w)) => Some(a.iter().zip(w).map(|(x, y)| x.min(*y)).collect()),
+                    (acc, None) => acc.clone(),
+                };
+            }
+        }
+    }
+    let log_volume = combined
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|t| t.value().map(f64::ln))
+                .sum::<Option<f64>>()
+        })
+        .collect();
+    Ok(BranchSummary {
+        branch: index,
+        q: path.first().map(|s| s.q.clone()).unwrap_or_default(),
+        within_limits: path.iter().all(|s| s.within_limits),
+        failed: None,
+        combined,
+        log_volume,
+        whole_box,
+    })
+}
+
+/// The branch whose first method's allowed box is the largest (among those that completed).
+fn best(table: &[BranchSummary]) -> Option<usize> {
+    table
+        .iter()
+        .filter(|b| b.failed.is_none())
+        .filter_map(|b| {
+            b.log_volume
+                .first()
+                .copied()
+                .flatten()
+                .map(|v| (b.branch, v))
+        })
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .map(|(i, _)| i)
+}
+
+/// Allowed errors at `q` by `method`, with their corner tables and, if `certify`, the tolerances
+/// that hold over the whole box.
 pub fn method_result(
     chain: &Chain,
     q: &[f64],
     allowed: &Allowed,
     method: Method,
     scales: Option<&[f64]>,
+    certify: bool,
 ) -> Result<MethodResult> {
     let jp = jacobian::point(chain, q);
     let tolerances = tolerance::joint_tolerances(chain, &jp, allowed, method, scales)?;
@@ -334,21 +648,47 @@ pub fn method_result(
     let combined_corners = (0..3)
         .map(|a| verify::corner_table(chain, q, &combined, a, allowed.0[a]))
         .collect::<Result<Vec<_>>>()?;
+    let certified = if certify {
+        certified(chain, q, &tolerances, allowed)?
+    } else {
+        None
+    };
     Ok(MethodResult {
         tolerances,
         corners,
         combined_corners,
+        certified,
     })
+}
+
+/// Certifies the combined (all axes at once) allocation of `tolerances`; `None` when a joint is
+/// unconstrained by every axis (there is no finite allocation to scale).
+pub fn certified(
+    chain: &Chain,
+    q: &[f64],
+    tolerances: &Tolerances,
+    allowed: &Allowed,
+) -> Result<Option<Certified>> {
+    let shape: Option<Vec<f64>> = tolerances.combined.iter().map(|t| t.value()).collect();
+    match shape {
+        Some(s) if s.iter().all(|v| *v > 0.0) => Ok(Some(certify::certify(
+            chain,
+            q,
+            &s,
+            allowed,
+            &CertifyOptions::default(),
+        )?)),
+        _ => Ok(None),
+    }
 }
 
 fn analyse_trajectory(
     cfg: &LoadedConfig,
     chain: &Chain,
     t: &TrajectoryConfig,
-    allowed: &Allowed,
-    scales: Option<&[f64]>,
-    options: &IkOptions,
+    settings: &Settings,
 ) -> Result<TrajectoryAnalysis> {
+    let (allowed, scales, options) = (&settings.allowed, settings.scales, &settings.ik);
     let what = format!("trajectory '{}'", t.name);
     let err = |e: Error| cfg.error(format!("{what}: {e}"));
     let given = [
@@ -386,6 +726,12 @@ fn analyse_trajectory(
         }
         ("joint_path", PathSpec::Joint(qs))
     };
+    if t.all_branches && kind == "joint_path" {
+        return Err(cfg.error(format!(
+            "{what}: `all_branches` needs a tool-point path, not a joint_path"
+        )));
+    }
+    let mut branch_table = Vec::new();
     let waypoints = trajectory::sample(&path, t.samples).map_err(err)?;
     let (positions, solutions): (Vec<Vector3<f64>>, Vec<IkSolution>) = match &path {
         PathSpec::Cartesian(_) => {
@@ -398,6 +744,9 @@ fn analyse_trajectory(
                 .collect();
             let choice = choice(cfg, chain, t.seed.as_deref(), t.branch, &what)?;
             let sols = trajectory::follow(chain, &targets, &choice, options).map_err(err)?;
+            if t.all_branches {
+                branch_table = every_branch(chain, &targets, settings).map_err(err)?;
+            }
             (targets, sols)
         }
         PathSpec::Joint(_) => waypoints
@@ -432,6 +781,14 @@ fn analyse_trajectory(
                 .iter()
                 .map(|&m| tolerance::joint_tolerances(chain, &jp, allowed, m, scales))
                 .collect::<Result<Vec<_>>>()?;
+            let certified = if cfg.config.certify {
+                tolerances
+                    .iter()
+                    .map(|t| certified(chain, &sol.q, t, allowed))
+                    .collect::<Result<Vec<_>>>()?
+            } else {
+                Vec::new()
+            };
             Ok(Sample {
                 u: w.u,
                 s,
@@ -439,6 +796,7 @@ fn analyse_trajectory(
                 q: sol.q.clone(),
                 within_limits: sol.within_limits,
                 tolerances,
+                certified,
             })
         })
         .collect::<Result<Vec<_>>>()
@@ -458,11 +816,80 @@ fn analyse_trajectory(
             samples.len()
         ));
     }
+    let best_branch = best(&branch_table);
     Ok(TrajectoryAnalysis {
         name: t.name.clone(),
         kind,
         samples,
         largest_step,
         warnings,
+        branch_table,
+        best_branch,
     })
+}
+
+/// The first jump of a joint by more than [`LARGE_STEP`] between consecutive samples, described.
+fn jump(chain: &Chain, path: &[IkSolution]) -> Option<String> {
+    path.windows(2).enumerate().find_map(|(k, w)| {
+        let (j, d) = w[0]
+            .q
+            .iter()
+            .zip(&w[1].q)
+            .map(|(a, b)| (b - a).abs())
+            .enumerate()
+            .max_by(|x, y| x.1.total_cmp(&y.1))?;
+        (d > LARGE_STEP).then(|| {
+            let joint = &chain.joints[j];
+            let unit = joint.kind.si_unit();
+            let hint = if joint.kind.is_rotational() && (d - 2.0 * std::f64::consts::PI).abs() < 0.5
+            {
+                ": it wraps past +/-180 deg and its limits do not let it continue"
+            } else {
+                ": the branch is lost (a singularity, or the workspace boundary)"
+            };
+            format!(
+                "joint '{}' jumps by {d:.3} {unit} between samples {k} and {}{hint}",
+                joint.name,
+                k + 1
+            )
+        })
+    })
+}
+
+/// Follows the path from every branch of its first sample; a branch that cannot be followed to
+/// the end (it leaves the workspace, or jumps to another branch) is reported as failed.
+fn every_branch(
+    chain: &Chain,
+    targets: &[Vector3<f64>],
+    settings: &Settings,
+) -> Result<Vec<BranchSummary>> {
+    let first = ik::solve_all(chain, &Target::Position(targets[0]), &settings.ik)?;
+    first
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let run = trajectory::follow(
+                chain,
+                targets,
+                &BranchChoice::Seed(b.q.clone()),
+                &settings.ik,
+            );
+            let failed = match &run {
+                Err(e) => Some(e.to_string()),
+                Ok(path) => jump(chain, path),
+            };
+            match (run, failed) {
+                (Ok(path), None) => summarise_branch(chain, i, &path, settings),
+                (_, failed) => Ok(BranchSummary {
+                    branch: i,
+                    q: b.q.clone(),
+                    within_limits: b.within_limits,
+                    failed,
+                    combined: Vec::new(),
+                    log_volume: Vec::new(),
+                    whole_box: Vec::new(),
+                }),
+            }
+        })
+        .collect()
 }

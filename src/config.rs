@@ -33,6 +33,18 @@ pub struct Config {
     /// Per-joint scale factors for equal errors (needed when R and T joints mix).
     #[serde(default)]
     pub joint_scale: Option<Vec<f64>>,
+    /// Also compute the tolerances that really hold (whole-box worst case, bisection): at every
+    /// point and trajectory sample, beside the first-order ones. Default `false`.
+    #[serde(default)]
+    pub certify: bool,
+    /// At every point, also compare equal errors with a weighted and the optimal allocation
+    /// (the largest box of joint errors that meets every axis to first order).
+    #[serde(default)]
+    pub allocation: Option<AllocationConfig>,
+    /// At every point, also estimate the yield by Monte Carlo: the fraction of random joint errors
+    /// for which the tool point stays within the allowed errors.
+    #[serde(default)]
+    pub monte_carlo: Option<MonteCarloConfig>,
     /// Single points: every IK branch, the allowed joint errors and the corner tables.
     #[serde(default)]
     pub points: Vec<PointConfig>,
@@ -99,6 +111,10 @@ pub struct PointConfig {
     /// Index of the branch to analyse in the sorted list of all branches (instead of `seed`).
     #[serde(default)]
     pub branch: Option<usize>,
+    /// Also tabulate the allowed errors of every IK branch and name the one that allows the
+    /// largest errors. Default `false`.
+    #[serde(default)]
+    pub all_branches: bool,
 }
 
 /// One trajectory: exactly one of `line`, `waypoints` or `joint_path`.
@@ -124,6 +140,61 @@ pub struct TrajectoryConfig {
     /// Branch index for the first sample's IK (instead of `seed`).
     #[serde(default)]
     pub branch: Option<usize>,
+    /// Also follow the path from every IK branch of its first sample, tabulate each branch's
+    /// smallest allowed errors along the path, and name the best. Default `false`.
+    #[serde(default)]
+    pub all_branches: bool,
+}
+
+/// The `allocation:` section.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AllocationConfig {
+    /// Per-joint weights `w_j > 0` of the weighted allocation `dq_j = w_j t` (for example the
+    /// inverse of each joint's precision cost). Without them only equal errors and the optimum
+    /// are compared.
+    #[serde(default)]
+    pub weights: Option<Vec<f64>>,
+}
+
+/// The `monte_carlo:` section.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonteCarloConfig {
+    /// Number of samples (default 100 000).
+    #[serde(default = "default_samples")]
+    pub samples: usize,
+    /// Seed of the random generator: the same seed gives the same numbers (default 1).
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// `uniform` in the joint-error box (default), `corners` (each joint at -dq or +dq), or
+    /// `normal` with `sigma`.
+    #[serde(default)]
+    pub distribution: DistributionName,
+    /// One standard deviation per joint for `normal` (rad or m, or with units).
+    #[serde(default)]
+    pub sigma: Option<Vec<Quantity>>,
+}
+
+fn default_samples() -> usize {
+    100_000
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+/// The name of a Monte Carlo distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DistributionName {
+    /// Uniform in the box.
+    #[default]
+    Uniform,
+    /// Each joint at one of the box's two ends.
+    Corners,
+    /// Normal with `sigma`.
+    Normal,
 }
 
 /// A straight segment from `from` to `to`.
@@ -193,10 +264,11 @@ impl LoadedConfig {
                 Some(l) => format!("{name}:{}:{}", l.line(), l.column()),
                 None => name.clone(),
             };
-            Error::Config {
-                origin,
-                message: strip_location(&e.to_string()),
+            let mut message = strip_location(&e.to_string());
+            if let Some(hint) = crate::suggest::for_serde_message(&message) {
+                message = format!("{message}; {hint}");
             }
+            Error::Config { origin, message }
         })?;
         Ok(Self {
             config,

@@ -49,18 +49,18 @@ impl Workspace {
 
     /// The tool point `p(q)` (m, base frame) of the last [`Workspace::update`].
     ///
-/// # Example
-/// ```
-/// use chainacc::{fk, jacobian, urdf};
-/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
-/// let q = [0.3, -0.2, 0.9];
-/// let jp = jacobian::point(&chain, &q);
-/// // Compare column 2 with a central difference of the tool point.
-/// let h = 1e-6;
-/// let fd = (fk::tool_point(&chain, &[0.3, -0.2, 0.9 + h]) - fk::tool_point(&chain, &[0.3, -0.2, 0.9 - h])) / (2.0 * h);
-/// approx::assert_relative_eq!(jp.column(2).into_owned(), fd, epsilon = 1e-8);
-/// ```
-pub fn point(&self) -> Vector3<f64> {
+    /// # Example
+    /// ```
+    /// use chainacc::{fk, jacobian, urdf};
+    /// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+    /// let q = [0.3, -0.2, 0.9];
+    /// let jp = jacobian::point(&chain, &q);
+    /// // Compare column 2 with a central difference of the tool point.
+    /// let h = 1e-6;
+    /// let fd = (fk::tool_point(&chain, &[0.3, -0.2, 0.9 + h]) - fk::tool_point(&chain, &[0.3, -0.2, 0.9 - h])) / (2.0 * h);
+    /// approx::assert_relative_eq!(jp.column(2).into_owned(), fd, epsilon = 1e-8);
+    /// ```
+    pub fn point(&self) -> Vector3<f64> {
         self.pose.translation.vector
     }
 

@@ -76,32 +76,27 @@ enum Command {
     Tolerance {
         #[command(flatten)]
         chain: ChainArgs,
-        /// Tool point target x,y,z (m); the configuration comes from IK.
-        #[arg(
-            long,
-            allow_hyphen_values = true,
-            conflicts_with = "joints",
-            required_unless_present = "joints"
-        )]
-        target: Option<String>,
-        /// The configuration itself, instead of --target.
+        #[command(flatten)]
+        tolerance: ToleranceArgs,
+    },
+    /// Print a commented starter config for a URDF: `chainacc init robot.urdf > robot.yaml`.
+    Init {
+        /// The URDF file, written into the config as given: relative to the current directory,
+        /// where the config is to be saved.
+        urdf: PathBuf,
+        /// Base link (default: the root link).
+        #[arg(long)]
+        base: Option<String>,
+        /// Tip link (default: the only leaf link; with several, the end of the longest chain of
+        /// moving joints, and the config lists the others).
+        #[arg(long)]
+        tip: Option<String>,
+        /// Tool point x,y,z (m) or frame x,y,z,roll,pitch,yaw (m, rad; deg with --deg) in the tip frame.
         #[arg(long, allow_hyphen_values = true)]
-        joints: Option<String>,
-        /// Allowed |dx|,|dy|,|dz| of the tool point (m, or with units such as 7.5mm).
+        tool: Option<String>,
+        /// The --tool angles are in degrees.
         #[arg(long)]
-        allowed: String,
-        /// How the allowed error is shared among the joints.
-        #[arg(long, value_enum, default_value_t = MethodArg::EqualErrors)]
-        method: MethodArg,
-        /// Per-joint scale factors for equal errors (needed when R and T joints mix).
-        #[arg(long)]
-        scale: Option<String>,
-        /// With --target: every IK branch.
-        #[arg(long)]
-        all: bool,
-        /// With --target: starting configuration of IK.
-        #[arg(long, allow_hyphen_values = true)]
-        seed: Option<String>,
+        deg: bool,
     },
     /// Run a YAML config end to end (default: the bundled R-R-R example of the paper).
     Analyze {
@@ -113,7 +108,44 @@ enum Command {
         /// Print the JSON summary on stdout instead of the text summary.
         #[arg(long)]
         json: bool,
+        /// Certify the tolerances (whole-box worst case) even if the config does not ask for it.
+        #[arg(long)]
+        certify: bool,
     },
+}
+
+#[derive(Args)]
+struct ToleranceArgs {
+    /// Tool point target x,y,z (m); the configuration comes from IK.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        conflicts_with = "joints",
+        required_unless_present = "joints"
+    )]
+    target: Option<String>,
+    /// The configuration itself, instead of --target.
+    #[arg(long, allow_hyphen_values = true)]
+    joints: Option<String>,
+    /// Allowed |dx|,|dy|,|dz| of the tool point (m, or with units such as 7.5mm).
+    #[arg(long)]
+    allowed: String,
+    /// How the allowed error is shared among the joints.
+    #[arg(long, value_enum, default_value_t = MethodArg::EqualErrors)]
+    method: MethodArg,
+    /// Per-joint scale factors for equal errors (needed when R and T joints mix).
+    #[arg(long)]
+    scale: Option<String>,
+    /// With --target: every IK branch.
+    #[arg(long)]
+    all: bool,
+    /// With --target: starting configuration of IK.
+    #[arg(long, allow_hyphen_values = true)]
+    seed: Option<String>,
+    /// Also find the tolerances that really hold over the whole joint-error box (bisection on the
+    /// worst case), beside the first-order ones.
+    #[arg(long)]
+    certify: bool,
 }
 
 #[derive(Args)]
@@ -195,26 +227,20 @@ fn run(cli: Cli) -> Result<()> {
             all,
             seed,
         } => ik_cmd(&chain, &target, rpy.as_deref(), all, seed.as_deref()),
-        Command::Tolerance {
-            chain,
-            target,
-            joints,
-            allowed,
-            method,
-            scale,
-            all,
-            seed,
-        } => tolerance_cmd(
-            &chain,
-            target.as_deref(),
-            joints.as_deref(),
-            &allowed,
-            method.into(),
-            scale.as_deref(),
-            all,
-            seed.as_deref(),
-        ),
-        Command::Analyze { config, out, json } => analyze_cmd(config, &out, json),
+        Command::Tolerance { chain, tolerance } => tolerance_cmd(&chain, &tolerance),
+        Command::Init {
+            urdf,
+            base,
+            tip,
+            tool,
+            deg,
+        } => init_cmd(urdf, base, tip, tool, deg),
+        Command::Analyze {
+            config,
+            out,
+            json,
+            certify,
+        } => analyze_cmd(config, &out, json, certify),
     }
 }
 
@@ -398,17 +424,16 @@ fn ik_cmd(
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn tolerance_cmd(
-    args: &ChainArgs,
-    target: Option<&str>,
-    joints: Option<&str>,
-    allowed: &str,
-    method: Method,
-    scale: Option<&str>,
-    all: bool,
-    seed: Option<&str>,
-) -> Result<()> {
+fn tolerance_cmd(args: &ChainArgs, t: &ToleranceArgs) -> Result<()> {
+    let (target, joints, allowed, method, scale, all, seed) = (
+        t.target.as_deref(),
+        t.joints.as_deref(),
+        t.allowed.as_str(),
+        Method::from(t.method),
+        t.scale.as_deref(),
+        t.all,
+        t.seed.as_deref(),
+    );
     let chain = args.load()?;
     let a = vec3(allowed, "--allowed")?;
     let allowed = Allowed::new(a.x, a.y, a.z)?;
@@ -450,7 +475,8 @@ fn tolerance_cmd(
     };
     let mut results = Vec::new();
     for c in &configs {
-        let r = analyze::method_result(&chain, &c.q, &allowed, method, scales.as_deref())?;
+        let r =
+            analyze::method_result(&chain, &c.q, &allowed, method, scales.as_deref(), t.certify)?;
         results.push(r);
     }
     if args.json {
@@ -465,8 +491,51 @@ fn tolerance_cmd(
     Ok(())
 }
 
-fn analyze_cmd(config: Option<PathBuf>, out: &std::path::Path, json: bool) -> Result<()> {
-    let cfg = match &config {
+fn init_cmd(
+    urdf: PathBuf,
+    base: Option<String>,
+    tip: Option<String>,
+    tool: Option<String>,
+    deg: bool,
+) -> Result<()> {
+    let Some(written) = urdf.to_str().map(str::to_string) else {
+        bail!(
+            "{}: the URDF path is not valid UTF-8, so it cannot go into a YAML config",
+            urdf.display()
+        );
+    };
+    let guess = match &tip {
+        Some(_) => None,
+        None => Some(urdf::guess_tip_in_file(&urdf, base.as_deref())?),
+    };
+    let base_given = base.is_some();
+    let args = ChainArgs {
+        urdf,
+        base,
+        tip: tip.or_else(|| guess.as_ref().map(|g| g.tip.clone())),
+        tool,
+        deg,
+        json: false,
+    };
+    let chain = args.load()?;
+    let options = chainacc::init::StarterOptions {
+        base_given,
+        tip_guess: guess.as_ref(),
+    };
+    out!(
+        "{}",
+        chainacc::init::starter_config(&chain, &written, &options)
+    );
+    Ok(())
+}
+
+fn analyze_cmd(
+    config: Option<PathBuf>,
+    out: &std::path::Path,
+    json: bool,
+    certify: bool,
+) -> Result<()> {
+    let mut cfg = match &config {
         Some(p) => LoadedConfig::from_file(p)?,
         None => LoadedConfig::bundled()?,
     };
@@ -476,6 +545,7 @@ fn analyze_cmd(config: Option<PathBuf>, out: &std::path::Path, json: bool) -> Re
     {
         bail!("--out {} is the config file itself", out.display());
     }
+    cfg.config.certify |= certify;
     let analysis = analyze::run(&cfg)?;
     let name = cfg.name();
     let files = report::output_files(&analysis, &name, &cfg.text)?;

@@ -83,7 +83,8 @@ impl JointTolerance {
         }
     }
 
-    fn min(self, other: Self) -> Self {
+    /// The smaller of two tolerances; unconstrained is larger than any value.
+    pub fn min(self, other: Self) -> Self {
         match (self, other) {
             (JointTolerance::Limited(a), JointTolerance::Limited(b)) => {
                 JointTolerance::Limited(a.min(b))

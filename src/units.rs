@@ -73,7 +73,7 @@ impl Quantity {
         let t = text.trim();
         let split = t
             .char_indices()
-            .find(|(_, c)| c.is_ascii_alphabetic() && *c != 'e' && *c != 'E')
+            .find(|(_, c)| c.is_alphabetic() && *c != 'e' && *c != 'E')
             .map(|(i, _)| i)
             .unwrap_or(t.len());
         // "1e-3m" keeps its exponent; a unit starts at the first letter that is not an exponent.
@@ -86,8 +86,12 @@ impl Quantity {
             return Ok(Self { value, unit: None });
         }
         let u = UNITS.iter().find(|(n, _, _)| *n == unit).ok_or_else(|| {
+            let hint = match unit_suggestion(unit) {
+                Some(s) => format!("did you mean '{s}'? "),
+                None => String::new(),
+            };
             format!(
-                "unknown unit '{unit}' in '{text}'; known units: {}",
+                "unknown unit '{unit}' in '{text}'; {hint}known units: {}",
                 UNITS.iter().map(|u| u.0).collect::<Vec<_>>().join(", ")
             )
         })?;
@@ -170,6 +174,23 @@ impl<'de> serde::Deserialize<'de> for Quantity {
         }
         d.deserialize_any(V)
     }
+}
+
+/// The known unit an unknown one was probably meant to be: the closest by edit distance
+/// ([`crate::suggest::closest`]), or a unit the word starts with (`degrees`, `radians`); `um` for
+/// `µm` (micro sign or Greek mu).
+fn unit_suggestion(unit: &str) -> Option<&'static str> {
+    let ascii = unit.replace(['\u{b5}', '\u{3bc}'], "u");
+    if let Some(u) = UNITS.iter().map(|u| u.0).find(|n| *n == ascii) {
+        return Some(u);
+    }
+    crate::suggest::closest(unit, UNITS.iter().map(|u| u.0)).or_else(|| {
+        let lower = unit.to_lowercase();
+        UNITS
+            .iter()
+            .map(|u| u.0)
+            .find(|n| n.len() >= 3 && lower.starts_with(n))
+    })
 }
 
 /// Parses a comma-separated list of quantities, e.g. `"-0.25,1.5,1.5"` or `"15deg,37deg,-79deg"`.
@@ -278,6 +299,19 @@ mod tests {
         let q = Quantity::parse("2.5e-1 m").unwrap();
         assert_eq!(q.to_si(Dimension::Length, "x").unwrap(), 0.25);
         assert!(Quantity::parse("7.5 furlong").is_err());
+        let hint = |t: &str| Quantity::parse(t).unwrap_err();
+        assert!(
+            hint("7.5 mmm").contains("did you mean 'mm'?"),
+            "{}",
+            hint("7.5 mmm")
+        );
+        assert!(hint("15 degs").contains("did you mean 'deg'?"));
+        assert!(hint("15 degrees").contains("did you mean 'deg'?"));
+        assert!(hint("1 radians").contains("did you mean 'rad'?"));
+        assert!(hint("3 µm").contains("did you mean 'um'?"));
+        assert!(hint("3 \u{3bc}m").contains("did you mean 'um'?"));
+        assert!(hint("3 MM").contains("did you mean 'mm'?"));
+        assert!(!hint("7.5 furlong").contains("did you mean"));
         assert!(Quantity::parse("abc").is_err());
         assert!(
             Quantity::parse("15 deg")

@@ -84,21 +84,157 @@ pub fn chain_from_str(text: &str, origin: &str, spec: &ChainSpec) -> Result<Chai
     )
 }
 
+/// A leaf link (a link without child joints) below the base: a candidate tip.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Leaf {
+    /// The link's name.
+    pub link: String,
+    /// Moving (revolute, continuous, prismatic) joints on the path from the base.
+    pub moving_joints: usize,
+    /// Every joint on the path from the base, fixed ones included.
+    pub depth: usize,
+    /// Why no chain can end at this leaf (e.g. a mimic joint on the path); `None` if one can.
+    pub problem: Option<String>,
+}
+
+/// The tip [`guess_tip`] chose, and every leaf below the base it considered.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TipGuess {
+    /// The chosen tip link.
+    pub tip: String,
+    /// The base link the leaves are below.
+    pub base: String,
+    /// Every leaf below the base, in the file's link order, the chosen one included.
+    pub leaves: Vec<Leaf>,
+}
+
+impl TipGuess {
+    /// The leaves other than the chosen tip.
+    pub fn alternatives(&self) -> impl Iterator<Item = &Leaf> {
+        self.leaves.iter().filter(|l| l.link != self.tip)
+    }
+}
+
+/// Guesses the tip link when none is given: the only leaf below the base if there is one (what
+/// [`load_chain`] takes by default); otherwise the deepest leaf of the longest chain of moving
+/// joints that chainacc can model. Ties go to a link whose name says `tool` or `tcp`, then to the
+/// first in the file. `base` defaults to the root link.
+///
+/// # Errors
+/// The URDF's own errors, a base with no leaf below it, or no leaf that ends a chain chainacc can
+/// model (each leaf's problem is listed).
+///
+/// # Example
+/// ```
+/// let text = std::fs::read_to_string("robots/ur5.urdf").unwrap();
+/// let guess = chainacc::urdf::guess_tip(&text, "ur5.urdf", None).unwrap();
+/// assert_eq!((guess.base.as_str(), guess.tip.as_str()), ("world", "tool0"));
+/// assert_eq!(guess.leaves.len(), 3);
+/// ```
+pub fn guess_tip(text: &str, origin: &str, base: Option<&str>) -> Result<TipGuess> {
+    let robot = parse_robot(text, origin)?;
+    let doc = Located { text, origin };
+    let tree = Tree::new(&robot, &doc)?;
+    let base = match base {
+        Some(b) => tree.link_index(b, &doc)?,
+        None => tree.root(&doc)?,
+    };
+    let mut leaf_ids = tree.leaves_below(base);
+    leaf_ids.sort_unstable();
+    if leaf_ids == [base] {
+        return Err(doc.plain(format!(
+            "link '{}' has no child joints: there is no chain below it",
+            tree.link_name(base)
+        )));
+    }
+    let mut leaves = Vec::new();
+    for &l in &leaf_ids {
+        let path = tree.path(base, l, &doc)?;
+        let moving_joints = path
+            .iter()
+            .filter(|&&j| robot.joints[j].joint_type != urdf_rs::JointType::Fixed)
+            .count();
+        let problem = match build_chain(&robot, &path, base, l, Pose::identity(), &doc) {
+            Ok(_) => None,
+            Err(Error::Urdf { message, .. }) => Some(message),
+            Err(e) => Some(e.to_string()),
+        };
+        leaves.push(Leaf {
+            link: tree.link_name(l).to_string(),
+            moving_joints,
+            depth: path.len(),
+            problem,
+        });
+    }
+    let named = |l: &Leaf| {
+        let n = l.link.to_ascii_lowercase();
+        n.contains("tool") || n.contains("tcp")
+    };
+    let mut best: Option<&Leaf> = None;
+    for l in leaves.iter().filter(|l| l.problem.is_none()) {
+        let key = |l: &Leaf| (l.moving_joints, l.depth, named(l));
+        if best.is_none_or(|b| key(l) > key(b)) {
+            best = Some(l);
+        }
+    }
+    match best {
+        Some(b) => Ok(TipGuess {
+            tip: b.link.clone(),
+            base: tree.link_name(base).to_string(),
+            leaves: leaves.clone(),
+        }),
+        None => Err(doc.plain(format!(
+            "no leaf link below '{}' ends a chain chainacc can model: {}",
+            tree.link_name(base),
+            leaves
+                .iter()
+                .map(|l| format!(
+                    "{} ({})",
+                    l.link,
+                    l.problem.as_deref().unwrap_or("no problem")
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ))),
+    }
+}
+
+/// [`guess_tip`] on a file.
+pub fn guess_tip_in_file(path: impl AsRef<Path>, base: Option<&str>) -> Result<TipGuess> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    guess_tip(&text, &path.display().to_string(), base)
+}
+
 /// Parses the text with urdf-rs after the checks urdf-rs does not make.
 pub fn parse_robot(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
     let err = |message: String| Error::Urdf {
         origin: origin.to_string(),
         message,
     };
+    if is_xacro(text, origin) {
+        let expanded = match origin.len().checked_sub(".xacro".len()) {
+            Some(i) if origin.is_char_boundary(i) && origin[i..].eq_ignore_ascii_case(".xacro") => {
+                let stem = &origin[..i];
+                if stem.to_ascii_lowercase().ends_with(".urdf") {
+                    stem.to_string()
+                } else {
+                    format!("{stem}.urdf")
+                }
+            }
+            _ => "robot.urdf".to_string(),
+        };
+        return Err(err(format!(
+            "this is a xacro file, not plain URDF: expand it first with `xacro {origin} > {expanded}` \
+             and give chainacc the .urdf"
+        )));
+    }
     if text.trim().is_empty() {
         return Err(err(
             "the file is empty, expected a URDF <robot> element".into()
-        ));
-    }
-    if origin.ends_with(".xacro") || text.contains("<xacro:") {
-        return Err(err(
-            "this is a xacro file, not plain URDF: expand it first with `xacro FILE > robot.urdf`"
-                .into(),
         ));
     }
     if !text.trim_start().starts_with('<') {
@@ -121,6 +257,14 @@ pub fn parse_robot(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
             err(format!("not a valid URDF: {msg}"))
         }
     })
+}
+
+/// A xacro file: named `*.xacro` (also `*.urdf.xacro`), or with xacro elements (`<xacro:...>`), or
+/// with xacro's `${...}` / `$(...)` substitutions in a file that declares the xacro namespace.
+fn is_xacro(text: &str, origin: &str) -> bool {
+    origin.to_ascii_lowercase().ends_with(".xacro")
+        || text.contains("<xacro:")
+        || (text.contains("xmlns:xacro") && (text.contains("${") || text.contains("$(")))
 }
 
 fn one_line(s: &str) -> String {
@@ -285,8 +429,12 @@ impl<'r> Tree<'r> {
         self.link_ids.get(name).copied().ok_or_else(|| {
             let mut names: Vec<&str> = self.robot.links.iter().map(|l| l.name.as_str()).collect();
             names.sort_unstable();
+            let hint = match crate::suggest::closest(name, names.iter().copied()) {
+                Some(s) => format!("did you mean '{s}'? "),
+                None => String::new(),
+            };
             doc.plain(format!(
-                "no link named '{name}'; the links are: {}",
+                "no link named '{name}'; {hint}the links are: {}",
                 names.join(", ")
             ))
         })
@@ -310,7 +458,8 @@ impl<'r> Tree<'r> {
         }
     }
 
-    fn only_leaf_below(&self, base: usize, doc: &Located) -> Result<usize> {
+    /// The links without child joints at or below `base`.
+    fn leaves_below(&self, base: usize) -> Vec<usize> {
         let mut leaves = Vec::new();
         let mut stack = vec![base];
         while let Some(l) = stack.pop() {
@@ -321,6 +470,11 @@ impl<'r> Tree<'r> {
                 stack.push(self.link_ids[self.robot.joints[j].child.link.as_str()]);
             }
         }
+        leaves
+    }
+
+    fn only_leaf_below(&self, base: usize, doc: &Located) -> Result<usize> {
+        let leaves = self.leaves_below(base);
         match leaves.as_slice() {
             [t] if *t != base => Ok(*t),
             [_] => Err(doc.plain(format!(

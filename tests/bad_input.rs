@@ -624,3 +624,195 @@ fn closed_stdout_is_no_panic() {
     // The files were complete before the printing started.
     assert!(dir.path().join("out/DE.csv").is_file());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Hints: "did you mean ...?", xacro, meshes
+
+#[test]
+fn yaml_misspelt_key_suggests_the_valid_one() {
+    let path = bad("misspelt_key.yaml");
+    let msg = analyze(&path);
+    has(
+        &msg,
+        &[
+            "unknown field `positon`",
+            "expected one of",
+            "did you mean `position`?",
+        ],
+    );
+    let (line, column) = line_column_of(&path, "positon:");
+    assert_eq!(location(&msg, "misspelt_key.yaml"), [line, column], "{msg}");
+}
+
+#[test]
+fn yaml_misspelt_key_of_two_suggests_the_valid_one() {
+    // serde's "expected `angle` or `length`" form.
+    let path = bad("misspelt_display_key.yaml");
+    let msg = analyze(&path);
+    has(&msg, &["unknown field `lenght`", "did you mean `length`?"]);
+    let (line, column) = line_column_of(&path, "lenght:");
+    assert_eq!(
+        location(&msg, "misspelt_display_key.yaml"),
+        [line, column],
+        "{msg}"
+    );
+}
+
+#[test]
+fn yaml_misspelt_method_suggests_the_valid_one() {
+    let msg = analyze(&bad("misspelt_method.yaml"));
+    has(
+        &msg,
+        &[
+            "misspelt_method.yaml:",
+            "unknown variant `equal-error`",
+            "did you mean `equal-errors`?",
+        ],
+    );
+}
+
+#[test]
+fn yaml_key_far_from_every_valid_one_gets_no_suggestion() {
+    let msg = analyze(&bad("unknown_key.yaml"));
+    has(&msg, &["colour"]);
+    assert!(!msg.contains("did you mean"), "{msg}");
+}
+
+#[test]
+fn misspelt_unit_suggests_the_known_one() {
+    let path = bad("misspelt_unit.yaml");
+    let msg = analyze(&path);
+    has(
+        &msg,
+        &[
+            "allowed.y",
+            "unknown unit 'mmm'",
+            "did you mean 'mm'?",
+            "known units:",
+        ],
+    );
+    assert_eq!(
+        location(&msg, "misspelt_unit.yaml")[0],
+        line_of(&path, "y: 7.5 mmm")
+    );
+    // The same on the command line, and for angles.
+    let msg = fails(chainacc().arg("tolerance").arg(rrr()).args([
+        "--target=-0.25,1.5,1.5",
+        "--allowed",
+        "1mm,1mmm,1mm",
+    ]));
+    has(&msg, &["--allowed", "'mmm'", "did you mean 'mm'?"]);
+    let msg = fails(
+        chainacc()
+            .arg("fk")
+            .arg(rrr())
+            .args(["--joints", "10degs,0,0"]),
+    );
+    has(&msg, &["--joints", "'degs'", "did you mean 'deg'?"]);
+    let msg = fails(
+        chainacc()
+            .arg("fk")
+            .arg(rrr())
+            .args(["--joints", "10degrees,0,0"]),
+    );
+    has(&msg, &["'degrees'", "did you mean 'deg'?"]);
+    let msg = fails(
+        chainacc()
+            .arg("fk")
+            .arg(rrr())
+            .args(["--joints", "1furlong,0,0"]),
+    );
+    has(&msg, &["unknown unit 'furlong'"]);
+    assert!(!msg.contains("did you mean"), "{msg}");
+}
+
+#[test]
+fn misspelt_link_suggests_the_valid_one() {
+    let msg = fails(chainacc().arg("info").arg(rrr()).args(["--tip", "link_3"]));
+    has(
+        &msg,
+        &[
+            "rrr.urdf",
+            "no link named 'link_3'",
+            "did you mean 'link3'?",
+        ],
+    );
+    let msg = fails(chainacc().arg("init").arg(rrr()).args(["--tip", "link_3"]));
+    has(&msg, &["no link named 'link_3'", "did you mean 'link3'?"]);
+}
+
+#[test]
+fn xacro_file_names_and_contents() {
+    // Named .urdf.xacro (the usual name): the hint names the command to run.
+    let msg = info(&bad("robot.urdf.xacro"));
+    has(
+        &msg,
+        &[
+            "robot.urdf.xacro",
+            "xacro file",
+            "expand it first",
+            "robot.urdf.xacro > ",
+            "robot.urdf`",
+        ],
+    );
+    // Named .xacro only, whatever the case.
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["arm.xacro", "ARM.XACRO"] {
+        let p = dir.path().join(name);
+        std::fs::copy(bad("robot.urdf.xacro"), &p).unwrap();
+        let msg = info(&p);
+        has(&msg, &[name, "xacro file", "expand it first"]);
+    }
+    let msg = info(&dir.path().join("arm.xacro"));
+    has(&msg, &["arm.xacro > ", "arm.urdf`"]);
+    // Named .urdf but xacro inside: xacro elements, or only ${...} substitutions.
+    for fixture in ["xacro_in_a_urdf.urdf", "xacro_substitution.urdf"] {
+        let msg = info(&bad(fixture));
+        has(&msg, &[fixture, "xacro file", "expand it first"]);
+    }
+    // init says the same.
+    let msg = fails(chainacc().arg("init").arg(bad("robot.urdf.xacro")));
+    has(&msg, &["robot.urdf.xacro", "expand it first"]);
+}
+
+#[test]
+fn meshes_are_never_opened() {
+    // Not an error: the meshes of missing_meshes.urdf point at files that do not exist
+    // (package://, relative, absolute, file://), and chainacc never opens them.
+    let path = bad("missing_meshes.urdf");
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["info"],
+        vec!["fk", "--joints", "0.1,0.2"],
+        vec!["init"],
+    ] {
+        let out = chainacc()
+            .current_dir(dir.path())
+            .arg(args[0])
+            .arg(&path)
+            .args(&args[1..])
+            .output()
+            .expect("chainacc runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {stderr}");
+        assert!(stderr.trim().is_empty(), "{args:?}: {stderr}");
+    }
+    // The real arms' package:// meshes are not in the repository either.
+    let panda = repo("robots/panda.urdf");
+    assert!(
+        std::fs::read_to_string(&panda)
+            .unwrap()
+            .contains("package://example-robot-data/robots/panda_description/meshes")
+    );
+    let out = chainacc()
+        .arg("info")
+        .arg(&panda)
+        .args(["--tip", "panda_hand_tcp"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -366,3 +366,36 @@ proptest! {
         // can legitimately land on the elbow-flipped solution of the same pose.
     }
 }
+
+/// Random joint-error half-widths up to about 3 deg (or 5 cm for prismatic joints).
+fn box_widths(n: usize) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(0.0f64..0.05, n)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    /// The proven bound of chainacc::worst_case is never below a sampled error: not below the
+    /// sampled worst case (corners plus local search), nor below any random point of the box.
+    #[test]
+    fn worst_case_bound_is_never_below_a_sample(
+        (case, dq, points) in chain_case(1..=6).prop_flat_map(|c| {
+            let n = c.chain.dof();
+            (Just(c), box_widths(n), prop::collection::vec(prop::collection::vec(-1.0f64..1.0, n), 16))
+        })
+    ) {
+        use chainacc::worst_case::{worst_case, WorstCaseOptions};
+        let w = worst_case(&case.chain, &case.q, &dq, &WorstCaseOptions::default()).unwrap();
+        let p0 = fk::tool_point(&case.chain, &case.q);
+        for (a, e) in w.axes.iter().enumerate() {
+            prop_assert!(e.sampled <= e.bound * (1.0 + 1e-12) + 1e-15, "axis {a}: sampled {} > bound {}", e.sampled, e.bound);
+            for u in &points {
+                let q: Vec<f64> = case.q.iter().zip(u).zip(&dq).map(|((q, u), h)| q + u * h).collect();
+                let d = (fk::tool_point(&case.chain, &q) - p0)[a].abs();
+                prop_assert!(d <= e.bound * (1.0 + 1e-12) + 1e-15, "axis {a}: point {d} > bound {}", e.bound);
+                prop_assert!(d <= e.sampled * (1.0 + 1e-9) + 1e-15, "axis {a}: random point {d} beats the sampled worst {}", e.sampled);
+            }
+        }
+        prop_assert!(w.euclidean.sampled <= w.euclidean.bound * (1.0 + 1e-12) + 1e-15);
+    }
+}

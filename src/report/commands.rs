@@ -4,10 +4,12 @@
 
 use super::{Ctx, branch_rows, table};
 use crate::analyze::MethodResult;
+use crate::certify::Certified;
 use crate::chain::Chain;
 use crate::fk;
 use crate::ik::IkSolution;
 use crate::screw::Pose;
+use crate::tolerance::JointTolerance;
 use crate::tolerance::{Allowed, Method};
 use crate::units::DisplayUnits;
 use crate::verify::CornerTable;
@@ -199,8 +201,41 @@ pub fn tolerance_text(
         row.push(count(&r.combined_corners));
         rows.push(row);
         out.push_str(&table(&rows, 2));
+        if let Some(cert) = &r.certified {
+            out.push_str(&certified_text(&c, cert));
+        }
     }
     out
+}
+
+/// The tolerances that hold over the whole box, beside the first-order ones, per axis.
+pub(crate) fn certified_text(c: &Ctx, cert: &Certified) -> String {
+    let mut h = vec!["axis".to_string(), "criterion".into()];
+    h.extend((0..c.n()).map(|j| format!("d{}", c.joint_label(j))));
+    let mut rows = vec![h];
+    let names = ["x", "y", "z", "all"];
+    for (name, s) in names.iter().zip(cert.axes.iter().chain([&cert.all])) {
+        for (crit, scale) in [
+            ("first order", s.first_order),
+            ("whole box", s.sampled),
+            ("proven", s.proven),
+        ] {
+            let mut row = vec![name.to_string(), crit.to_string()];
+            row.extend(cert.shape.iter().enumerate().map(|(j, &w)| {
+                if scale.is_finite() {
+                    c.tol(j, JointTolerance::Limited(scale * w))
+                } else {
+                    "unconstrained".to_string()
+                }
+            }));
+            rows.push(row);
+        }
+    }
+    format!(
+        "  Tolerances that hold over the whole box (bisection on the worst case; 'proven' by the \
+         second-order bound):\n{}",
+        table(&rows, 2)
+    )
 }
 
 /// The allowed joint errors of each configuration in JSON (SI; null = unconstrained).
@@ -224,6 +259,7 @@ pub fn tolerance_json(
                 "all_axes": r.tolerances.combined,
                 "corners_outside": r.corners.iter().map(|t| t.outside).collect::<Vec<_>>(),
                 "corner_max_excess_m": r.corners.iter().map(CornerTable::max_excess).collect::<Vec<_>>(),
+                "certified": r.certified.as_ref().map(certified_json),
             })
         })
         .collect();
@@ -233,5 +269,21 @@ pub fn tolerance_json(
         "joint_units": joint_units(chain),
         "units": "joint values and joint errors in joint_units (rad or m); lengths in m; null = unconstrained",
         "solutions": sols,
+    })
+}
+
+/// Certified joint tolerances in JSON: per axis and for all axes, the first-order, whole-box and
+/// proven joint errors (rad or m; null = unconstrained).
+pub fn certified_json(cert: &Certified) -> Value {
+    let joints = |s: f64| -> Vec<Option<f64>> {
+        cert.shape
+            .iter()
+            .map(|w| s.is_finite().then_some(s * w))
+            .collect()
+    };
+    let entry = |s: &crate::certify::Scales| json!({"first_order": joints(s.first_order), "whole_box": joints(s.sampled), "proven": joints(s.proven)});
+    json!({
+        "x": entry(&cert.axes[0]), "y": entry(&cert.axes[1]), "z": entry(&cert.axes[2]),
+        "all": entry(&cert.all),
     })
 }

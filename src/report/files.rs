@@ -30,6 +30,31 @@ pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
             );
         }
     }
+    // Whole-box and proven tolerances when the analysis certified every sample.
+    let certified: Vec<bool> = (0..a.methods.len())
+        .map(|mi| {
+            t.samples
+                .iter()
+                .all(|s| s.certified.get(mi).is_some_and(|c| c.is_some()))
+        })
+        .collect();
+    for (mi, m) in a.methods.iter().enumerate() {
+        if !certified[mi] {
+            continue;
+        }
+        for kind in ["wholebox", "proven"] {
+            for axis in AXES.iter().chain(["all"].iter()) {
+                h.extend((0..n).map(|j| {
+                    format!(
+                        "{kind}_{}_{axis}_{}_{}",
+                        m.name(),
+                        a.chain.joints[j],
+                        unit(j)
+                    )
+                }));
+            }
+        }
+    }
     w.write_record(&h).map_err(csv_err)?;
     for s in &t.samples {
         let mut r = vec![format!("{:.6}", s.u), c.len(s.s)];
@@ -51,6 +76,26 @@ pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
                     .enumerate()
                     .map(|(j, &v)| csv_tol(&c, j, v)),
             );
+        }
+        for (mi, cert) in s.certified.iter().enumerate() {
+            let Some(cert) = cert.as_ref().filter(|_| certified[mi]) else {
+                continue;
+            };
+            for pick in [
+                |x: &crate::certify::Scales| x.sampled,
+                |x: &crate::certify::Scales| x.proven,
+            ] {
+                for scales in cert.axes.iter().chain([&cert.all]) {
+                    let scale = pick(scales);
+                    r.extend(cert.shape.iter().enumerate().map(|(j, &w)| {
+                        if scale.is_finite() {
+                            csv_tol(&c, j, JointTolerance::Limited(scale * w))
+                        } else {
+                            String::new()
+                        }
+                    }));
+                }
+            }
         }
         w.write_record(&r).map_err(csv_err)?;
     }
@@ -154,6 +199,17 @@ pub fn output_files(
     for t in &a.trajectories {
         files.push((format!("{}.csv", t.name), trajectory_csv(a, t)?));
     }
+    let figures = crate::plot::all_figures(a)?;
+    for f in &figures {
+        for (kind, r) in [("joints", &f.joints), ("tolerances", &f.tolerances)] {
+            files.push((format!("{}_{kind}.png", f.name), r.png.clone()));
+            files.push((format!("{}_{kind}.svg", f.name), r.svg.clone().into_bytes()));
+        }
+    }
+    files.push((
+        "report.html".to_string(),
+        super::html::report_html(a, config_name, config_text, &figures).into_bytes(),
+    ));
     Ok(files)
 }
 

@@ -13,6 +13,7 @@ use std::fmt::Write as _;
 
 pub mod commands;
 mod files;
+pub mod html;
 mod summary;
 
 pub use files::{corners_csv, output_files, summary_json, trajectory_csv, write_atomically};

@@ -1,7 +1,7 @@
 //! The terminal summary of `chainacc analyze`.
 
 use super::{Ctx, branch_rows, ctx, method_title, signs_text, table};
-use crate::analyze::{Analysis, MethodResult, PointAnalysis, TrajectoryAnalysis};
+use crate::analyze::{Analysis, BranchSummary, MethodResult, PointAnalysis, TrajectoryAnalysis};
 use crate::tolerance::{JointTolerance, Method, Tolerances};
 use crate::verify::CornerTable;
 use std::fmt::Write as _;
@@ -33,7 +33,7 @@ pub fn summary(a: &Analysis, config_name: &str) -> String {
         lu = c.lu()
     );
     for p in &a.points {
-        point_summary(&c, p, &mut out);
+        point_summary(&c, &a.methods, p, &mut out);
     }
     for t in &a.trajectories {
         trajectory_summary(&c, &a.methods, t, &mut out);
@@ -41,7 +41,7 @@ pub fn summary(a: &Analysis, config_name: &str) -> String {
     out
 }
 
-fn point_summary(c: &Ctx, p: &PointAnalysis, out: &mut String) {
+fn point_summary(c: &Ctx, methods: &[Method], p: &PointAnalysis, out: &mut String) {
     let _ = writeln!(
         out,
         "\n== Point {} at ({}, {}, {}) {} ==",
@@ -63,6 +63,169 @@ fn point_summary(c: &Ctx, p: &PointAnalysis, out: &mut String) {
     for m in &p.results {
         method_summary(c, m, q, out);
     }
+    branch_table_summary(
+        c,
+        methods,
+        "at this point",
+        &p.branch_table,
+        p.best_branch,
+        out,
+    );
+    if let Some(cmp) = &p.allocation {
+        allocation_summary(c, cmp, p.optimal_certified.as_ref(), out);
+    }
+    if !p.yields.is_empty() {
+        yield_summary(c, &p.yields, out);
+    }
+}
+
+/// Equal errors against the weighted and optimal allocations (first order, all axes at once).
+fn allocation_summary(
+    c: &Ctx,
+    cmp: &crate::allocation::Comparison,
+    optimal_certified: Option<&crate::certify::Certified>,
+    out: &mut String,
+) {
+    let n = c.n();
+    let _ = writeln!(
+        out,
+        "\nAllocations for all axes at once (first order): the optimal one has the largest box of joint errors"
+    );
+    let mut h = vec!["allocation".to_string()];
+    h.extend((0..n).map(|j| format!("d{}", c.joint_label(j))));
+    h.push("box volume / equal errors".into());
+    let mut rows = vec![h];
+    for e in cmp.entries() {
+        let mut r = vec![e.allocation.method.to_string()];
+        r.extend(e.allocation.dq.iter().enumerate().map(|(j, v)| match v {
+            Some(v) => c.tol(j, JointTolerance::Limited(*v)),
+            None => "unconstrained".into(),
+        }));
+        r.push(format!("{:.4}", e.volume_ratio));
+        rows.push(r);
+    }
+    if let Some(cert) = optimal_certified {
+        let s = cert.all.sampled;
+        let mut r = vec!["optimal, whole box".to_string()];
+        r.extend(
+            cert.shape
+                .iter()
+                .enumerate()
+                .map(|(j, w)| c.tol(j, JointTolerance::Limited(w * s))),
+        );
+        let ratio = cmp.optimal.volume_ratio * s.powi(cert.shape.len() as i32);
+        r.push(format!("{ratio:.4}"));
+        rows.push(r);
+    }
+    out.push_str(&table(&rows, 2));
+}
+
+/// Monte Carlo yields: the fraction of samples inside the limits, per axis and for all at once.
+fn yield_summary(c: &Ctx, yields: &[crate::analyze::YieldEntry], out: &mut String) {
+    let first = &yields[0].report;
+    let _ = writeln!(
+        out,
+        "\nMonte Carlo yield ({} {} samples of the joint errors, seed {}): fraction of tool points within the limits",
+        first.samples, first.distribution, first.seed
+    );
+    let lu = c.lu();
+    let mut rows = vec![vec![
+        "joint tolerances".to_string(),
+        "x".into(),
+        "y".into(),
+        "z".into(),
+        "all axes".into(),
+        format!("p99 |dp| [{lu}]"),
+        format!("max |dp| [{lu}]"),
+    ]];
+    for y in yields {
+        let r = &y.report;
+        let euclid = r.percentiles.iter().find(|p| p.measure == "euclidean");
+        rows.push(vec![
+            y.label.clone(),
+            format!("{:.6}", r.within[0]),
+            format!("{:.6}", r.within[1]),
+            format!("{:.6}", r.within[2]),
+            format!("{:.6}", r.within_all),
+            euclid.map_or(String::new(), |p| c.len(p.p99)),
+            euclid.map_or(String::new(), |p| c.len(p.max)),
+        ]);
+    }
+    out.push_str(&table(&rows, 2));
+}
+
+/// The allowed errors of every branch, and the one that allows the largest.
+fn branch_table_summary(
+    c: &Ctx,
+    methods: &[Method],
+    where_: &str,
+    table_rows: &[BranchSummary],
+    best: Option<usize>,
+    out: &mut String,
+) {
+    if table_rows.is_empty() {
+        return;
+    }
+    let n = c.n();
+    for (mi, m) in methods.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "\nEvery branch {where_}, allowed errors for all axes at once, {}:",
+            method_title(*m)
+        );
+        let mut h = vec!["branch".to_string()];
+        h.extend((0..n).map(|j| c.joint_label(j)));
+        h.push("in limits".into());
+        h.extend((0..n).map(|j| format!("d{}", c.joint_label(j))));
+        let certified = table_rows
+            .iter()
+            .any(|b| b.whole_box.get(mi).is_some_and(|w| w.is_some()));
+        if certified {
+            h.extend((0..n).map(|j| format!("whole-box d{}", c.joint_label(j))));
+        }
+        let mut rows = vec![h];
+        for b in table_rows {
+            let mut r = vec![if best == Some(b.branch) {
+                format!("* {}", b.branch)
+            } else {
+                b.branch.to_string()
+            }];
+            r.extend(b.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
+            r.push(if b.within_limits {
+                "yes".into()
+            } else {
+                "NO".into()
+            });
+            match (&b.failed, b.combined.get(mi)) {
+                (None, Some(comb)) => {
+                    r.extend(comb.iter().enumerate().map(|(j, &v)| c.tol(j, v)));
+                    if let Some(Some(w)) = b.whole_box.get(mi) {
+                        r.extend(
+                            w.iter()
+                                .enumerate()
+                                .map(|(j, &v)| c.tol(j, JointTolerance::Limited(v))),
+                        );
+                    }
+                }
+                (Some(_), _) => r.push("not followed (see below)".into()),
+                (None, None) => {}
+            }
+            rows.push(r);
+        }
+        out.push_str(&table(&rows, 2));
+    }
+    for b in table_rows {
+        if let Some(why) = &b.failed {
+            let _ = writeln!(out, "  branch {} not followed: {why}", b.branch);
+        }
+    }
+    if let Some(b) = best {
+        let _ = writeln!(
+            out,
+            "  (* = branch {b}: the largest allowed box (product of the joint errors) by {})",
+            methods.first().map_or("", |m| m.name())
+        );
+    }
 }
 
 fn sum_unit(c: &Ctx) -> String {
@@ -76,7 +239,7 @@ fn sum_unit(c: &Ctx) -> String {
     format!("m/{per}")
 }
 
-fn tolerance_rows(c: &Ctx, t: &Tolerances, with_sum: bool) -> Vec<Vec<String>> {
+pub(crate) fn tolerance_rows(c: &Ctx, t: &Tolerances, with_sum: bool) -> Vec<Vec<String>> {
     let n = c.n();
     let mut h = vec!["axis".to_string()];
     if with_sum {
@@ -112,6 +275,9 @@ fn method_summary(c: &Ctx, m: &MethodResult, q: &[f64], out: &mut String) {
         out,
         "  (all = every axis at once: the smallest of x, y, z per joint)"
     );
+    if let Some(cert) = &m.certified {
+        out.push_str(&super::commands::certified_text(c, cert));
+    }
     for t in &m.corners {
         corner_summary(c, t, q, out);
     }
@@ -203,22 +369,31 @@ fn trajectory_summary(c: &Ctx, methods: &[Method], t: &TrajectoryAnalysis, out: 
         c.len(last.position[2]),
         c.lu()
     );
-    let step = (t.samples.len() - 1).div_ceil(10).max(1);
-    let picks: Vec<usize> = (0..t.samples.len())
-        .step_by(step)
-        .chain(std::iter::once(t.samples.len() - 1))
-        .collect::<std::collections::BTreeSet<_>>()
-        .into_iter()
-        .collect();
+    let picks = sample_picks(t.samples.len());
     for (mi, m) in methods.iter().enumerate() {
         let _ = writeln!(
             out,
-            "Joint values and allowed errors for all axes at once, {}:",
+            "Joint values and allowed errors for all axes at once (first order{}), {}:",
+            if t.samples
+                .iter()
+                .any(|s| s.certified.get(mi).is_some_and(|c| c.is_some()))
+            {
+                "; and over the whole box"
+            } else {
+                ""
+            },
             method_title(*m)
         );
         let mut h = vec![format!("s [{}]", c.lu())];
         h.extend((0..n).map(|j| c.joint_label(j)));
         h.extend((0..n).map(|j| format!("d{}", c.joint_label(j))));
+        let certified = t
+            .samples
+            .iter()
+            .all(|s| s.certified.get(mi).is_some_and(|c| c.is_some()));
+        if certified {
+            h.extend((0..n).map(|j| format!("whole-box d{}", c.joint_label(j))));
+        }
         let mut rows = vec![h];
         for &k in &picks {
             let s = &t.samples[k];
@@ -231,6 +406,14 @@ fn trajectory_summary(c: &Ctx, methods: &[Method], t: &TrajectoryAnalysis, out: 
                     .enumerate()
                     .map(|(j, &v)| c.tol(j, v)),
             );
+            if let Some(Some(cert)) = s.certified.get(mi) {
+                r.extend(
+                    cert.shape
+                        .iter()
+                        .enumerate()
+                        .map(|(j, &w)| c.tol(j, JointTolerance::Limited(cert.all.sampled * w))),
+                );
+            }
             rows.push(r);
         }
         out.push_str(&table(&rows, 2));
@@ -256,7 +439,26 @@ fn trajectory_summary(c: &Ctx, methods: &[Method], t: &TrajectoryAnalysis, out: 
             }
         }
     }
+    branch_table_summary(
+        c,
+        methods,
+        "along the whole path (smallest values)",
+        &t.branch_table,
+        t.best_branch,
+        out,
+    );
     for w in &t.warnings {
         let _ = writeln!(out, "  warning: {w}");
     }
+}
+
+/// About eleven evenly spaced sample indices out of `n`, always with the first and the last.
+pub(crate) fn sample_picks(n: usize) -> Vec<usize> {
+    let step = n.saturating_sub(1).div_ceil(10).max(1);
+    (0..n)
+        .step_by(step)
+        .chain(n.checked_sub(1))
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect()
 }

@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<!-- A xacro file saved as .urdf: it uses xacro:macro and ${...}; it must be expanded first -->
+<robot name="arm" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:macro name="plain_link" params="name">
+    <link name="${name}"/>
+  </xacro:macro>
+  <xacro:plain_link name="base_link"/>
+</robot>
