@@ -421,6 +421,14 @@ fn ik_cmd(
         t.equations()
     );
     out!("{}", commands::solutions_text(&chain, &args.units(), &sols));
+    if all && chain.dof() > t.equations() {
+        outln!(
+            "  ({} joints for {} equations: the solutions form continuous families; these are the \
+             distinct ones the multi-start found)",
+            chain.dof(),
+            t.equations()
+        );
+    }
     Ok(())
 }
 

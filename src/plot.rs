@@ -853,6 +853,60 @@ pub fn tolerances_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Figure {
                     push(a.chain.joints[js[i]].clone(), joint_color(js[i]), v);
                 }
             }
+            // With certification, the tolerances that hold over the whole box, dotted: they scale
+            // the all-axes allocation, so they belong in the all-axes panel, and in the per-axis
+            // panels only where every axis shares that shape (equal errors).
+            let same_shape = axis == AXES.len() || a.methods[mi] == Method::EqualErrors;
+            if same_shape
+                && t.samples
+                    .iter()
+                    .all(|s| s.certified.get(mi).is_some_and(|c| c.is_some()))
+            {
+                let cert: Vec<Vec<(f64, Option<f64>)>> = js
+                    .iter()
+                    .map(|&j| {
+                        t.samples
+                            .iter()
+                            .map(|s| {
+                                let c = s.certified[mi].as_ref().expect("checked above");
+                                let scale = if axis < AXES.len() {
+                                    c.axes[axis].sampled
+                                } else {
+                                    c.all.sampled
+                                };
+                                let v = (scale * c.shape[j])
+                                    .is_finite()
+                                    .then(|| to_display(a, *rot, scale * c.shape[j]));
+                                (a.display.length(s.s), v)
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let mut push_cert = |name: String, color, points| {
+                    series.push(Series {
+                        name: right_name(name, side == 1),
+                        color,
+                        dash: Dash::Dotted,
+                        right_axis: side == 1,
+                        points,
+                    });
+                };
+                if js.len() > 1 && all_equal(&cert) {
+                    push_cert(
+                        "whole box (certified)".to_string(),
+                        SHARED_COLOR,
+                        cert[0].clone(),
+                    );
+                } else {
+                    for (i, v) in cert.into_iter().enumerate() {
+                        push_cert(
+                            format!("{}, whole box", a.chain.joints[js[i]]),
+                            joint_color(js[i]),
+                            v,
+                        );
+                    }
+                }
+            }
         }
         Panel {
             title,

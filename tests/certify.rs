@@ -15,14 +15,10 @@ fn chain() -> Chain {
 }
 
 fn p0_branch() -> Vec<f64> {
-    [
-        15.1231482367968,
-        36.939667563257885,
-        -78.6790491065711f64,
-    ]
-    .iter()
-    .map(|d| d.to_radians())
-    .collect()
+    [15.1231482367968, 36.939667563257885, -78.6790491065711f64]
+        .iter()
+        .map(|d| d.to_radians())
+        .collect()
 }
 
 fn allowed() -> Allowed {
@@ -173,7 +169,11 @@ fn monte_carlo_yield_is_one_at_the_certified_z_tolerance_and_below_at_first_orde
     assert_eq!(uniform.within[2], 1.0);
     // The largest sampled |dz| never exceeds the proven bound.
     let b = bounds(&chain, &q, &[c.axes[2].sampled; 3]).unwrap();
-    let dz = uniform.percentiles.iter().find(|p| p.measure == "|dz|").unwrap();
+    let dz = uniform
+        .percentiles
+        .iter()
+        .find(|p| p.measure == "|dz|")
+        .unwrap();
     assert!(dz.max <= b.axis(2));
 }
 

@@ -210,6 +210,16 @@ pub fn tolerance_text(
 
 /// The tolerances that hold over the whole box, beside the first-order ones, per axis.
 pub(crate) fn certified_text(c: &Ctx, cert: &Certified) -> String {
+    format!(
+        "  Tolerances that hold over the whole box: each row scales the all-axes allocation as far as \
+         its criterion allows (first order; the worst error over the whole box, by bisection; the \
+         proven second-order bound):\n{}",
+        table(&certified_rows(c, cert), 2)
+    )
+}
+
+/// The rows of [`certified_text`]: per axis, first order, whole box and proven joint errors.
+pub(crate) fn certified_rows(c: &Ctx, cert: &Certified) -> Vec<Vec<String>> {
     let mut h = vec!["axis".to_string(), "criterion".into()];
     h.extend((0..c.n()).map(|j| format!("d{}", c.joint_label(j))));
     let mut rows = vec![h];
@@ -231,11 +241,7 @@ pub(crate) fn certified_text(c: &Ctx, cert: &Certified) -> String {
             rows.push(row);
         }
     }
-    format!(
-        "  Tolerances that hold over the whole box (bisection on the worst case; 'proven' by the \
-         second-order bound):\n{}",
-        table(&rows, 2)
-    )
+    rows
 }
 
 /// The allowed joint errors of each configuration in JSON (SI; null = unconstrained).

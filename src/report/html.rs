@@ -7,9 +7,13 @@
 //! same run gives the same bytes), and is written so that it is also well-formed XML: void tags
 //! are self-closed and text is escaped with [`escape`].
 
+use super::commands::certified_rows;
+use super::summary::{allocation_rows, branch_notes, branch_table_rows, yield_rows};
 use super::{Ctx, branch_rows, ctx, method_title, signs_text};
+use crate::analyze::BranchSummary;
 use crate::analyze::{Analysis, MethodResult, PointAnalysis, TrajectoryAnalysis};
 use crate::plot::{Rendered, TrajectoryFigures};
+use crate::tolerance::Method;
 use crate::tolerance::{JointTolerance, Tolerances};
 use crate::verify::CornerTable;
 use std::fmt::Write as _;
@@ -176,7 +180,7 @@ pub fn report_html(
     contents(a, &mut out);
     chain_section(a, &c, &mut out);
     for p in &a.points {
-        point_section(&c, p, &mut out);
+        point_section(&c, &a.methods, p, &mut out);
     }
     for t in &a.trajectories {
         let f = figures.iter().find(|f| f.name == t.name);
@@ -278,7 +282,7 @@ fn chain_section(a: &Analysis, c: &Ctx, out: &mut String) {
     table(out, &h, &rows);
 }
 
-fn point_section(c: &Ctx, p: &PointAnalysis, out: &mut String) {
+fn point_section(c: &Ctx, methods: &[Method], p: &PointAnalysis, out: &mut String) {
     let _ = writeln!(
         out,
         "<h2 id=\"point-{n}\">Point {n} at ({}, {}, {}) {}</h2>",
@@ -300,6 +304,39 @@ fn point_section(c: &Ctx, p: &PointAnalysis, out: &mut String) {
     for m in &p.results {
         method_section(c, m, q, out);
     }
+    branch_section(
+        c,
+        methods,
+        "at this point",
+        &p.branch_table,
+        p.best_branch,
+        out,
+    );
+    if let Some(cmp) = &p.allocation {
+        out.push_str(
+            "<h3>Allocations for all axes at once (first order)</h3>\n<p class=\"note\">The optimal \
+             allocation maximises the box of joint errors (the sum of their logarithms) subject to the \
+             first-order limit of every axis; the whole-box row scales it so that it holds over the \
+             whole box.</p>\n",
+        );
+        rows_table(
+            out,
+            &allocation_rows(c, cmp, p.optimal_certified.as_ref()),
+            |_| None,
+        );
+    }
+    if let Some(first) = p.yields.first() {
+        let r = &first.report;
+        let _ = writeln!(
+            out,
+            "<h3>Monte Carlo yield</h3>\n<p class=\"note\">{} {} samples of the joint errors \
+             (seed {}): the fraction of tool points within the limits.</p>",
+            r.samples,
+            escape(r.distribution),
+            r.seed
+        );
+        rows_table(out, &yield_rows(c, &p.yields), |_| None);
+    }
 }
 
 fn method_section(c: &Ctx, m: &MethodResult, q: &[f64], out: &mut String) {
@@ -317,6 +354,15 @@ fn method_section(c: &Ctx, m: &MethodResult, q: &[f64], out: &mut String) {
         "<p class=\"note\">all = every axis at once: the smallest of x, y, z per joint; \
          unconstrained = the joint does not move that coordinate.</p>\n",
     );
+    if let Some(cert) = &m.certified {
+        out.push_str(
+            "<h4>Tolerances that hold over the whole box</h4>\n<p class=\"note\">Each row scales \
+             the all-axes allocation as far as its criterion allows: first order; the worst error \
+             over the whole joint-error box (corners, edges and inside), by bisection; the proven \
+             second-order bound.</p>\n",
+        );
+        rows_table(out, &certified_rows(c, cert), |_| None);
+    }
     for t in &m.corners {
         let _ = writeln!(
             out,
@@ -466,6 +512,43 @@ fn trajectory_section(
             .collect();
         table(out, &h, &rows);
         extremes(c, t, mi, out);
+    }
+    branch_section(
+        c,
+        &a.methods,
+        "along the whole path (the smallest values)",
+        &t.branch_table,
+        t.best_branch,
+        out,
+    );
+}
+
+/// Every branch's allowed errors, the best one highlighted.
+fn branch_section(
+    c: &Ctx,
+    methods: &[Method],
+    where_: &str,
+    table_rows: &[BranchSummary],
+    best: Option<usize>,
+    out: &mut String,
+) {
+    if table_rows.is_empty() {
+        return;
+    }
+    for (mi, m) in methods.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "<h3>Every branch {}, allowed errors for all axes at once, {}</h3>",
+            escape(where_),
+            escape(method_title(*m))
+        );
+        let rows = branch_table_rows(c, mi, table_rows, best);
+        rows_table(out, &rows, |i| {
+            (best == Some(table_rows[i].branch)).then_some("chosen")
+        });
+    }
+    for note in branch_notes(methods, table_rows, best) {
+        let _ = writeln!(out, "<p class=\"note\">{}</p>", escape(&note));
     }
 }
 

@@ -41,6 +41,9 @@ pub fn summary(a: &Analysis, config_name: &str) -> String {
     out
 }
 
+/// The most IK branches listed in the text summary (a redundant arm has continuous families).
+const MAX_BRANCH_ROWS: usize = 12;
+
 fn point_summary(c: &Ctx, methods: &[Method], p: &PointAnalysis, out: &mut String) {
     let _ = writeln!(
         out,
@@ -56,8 +59,26 @@ fn point_summary(c: &Ctx, methods: &[Method], p: &PointAnalysis, out: &mut Strin
         "Inverse kinematics (Newton-Raphson, multi-start): {} branches",
         p.branches.len()
     );
-    let rows = branch_rows(c, &p.branches, Some(p.chosen));
+    let mut rows = branch_rows(c, &p.branches, Some(p.chosen));
+    let shown = rows.len() - 1;
+    if shown > MAX_BRANCH_ROWS {
+        // Keep the header, the first rows and the analysed branch.
+        let chosen_row = rows[p.chosen + 1].clone();
+        rows.truncate(MAX_BRANCH_ROWS);
+        if p.chosen + 1 >= MAX_BRANCH_ROWS {
+            rows.push(chosen_row);
+        }
+    }
     out.push_str(&table(&rows, 2));
+    if shown > MAX_BRANCH_ROWS {
+        let _ = writeln!(
+            out,
+            "  ... {} more in summary.json. With {} joints for 3 equations the solutions form \
+             continuous families: these are the distinct ones the multi-start found.",
+            shown - (rows.len() - 1),
+            c.n()
+        );
+    }
     let _ = writeln!(out, "  (* = the analysed branch)");
     let q = &p.branches[p.chosen].q;
     for m in &p.results {
@@ -86,11 +107,20 @@ fn allocation_summary(
     optimal_certified: Option<&crate::certify::Certified>,
     out: &mut String,
 ) {
-    let n = c.n();
     let _ = writeln!(
         out,
         "\nAllocations for all axes at once (first order): the optimal one has the largest box of joint errors"
     );
+    out.push_str(&table(&allocation_rows(c, cmp, optimal_certified), 2));
+}
+
+/// The rows of the allocation comparison.
+pub(crate) fn allocation_rows(
+    c: &Ctx,
+    cmp: &crate::allocation::Comparison,
+    optimal_certified: Option<&crate::certify::Certified>,
+) -> Vec<Vec<String>> {
+    let n = c.n();
     let mut h = vec!["allocation".to_string()];
     h.extend((0..n).map(|j| format!("d{}", c.joint_label(j))));
     h.push("box volume / equal errors".into());
@@ -117,7 +147,7 @@ fn allocation_summary(
         r.push(format!("{ratio:.4}"));
         rows.push(r);
     }
-    out.push_str(&table(&rows, 2));
+    rows
 }
 
 /// Monte Carlo yields: the fraction of samples inside the limits, per axis and for all at once.
@@ -128,6 +158,11 @@ fn yield_summary(c: &Ctx, yields: &[crate::analyze::YieldEntry], out: &mut Strin
         "\nMonte Carlo yield ({} {} samples of the joint errors, seed {}): fraction of tool points within the limits",
         first.samples, first.distribution, first.seed
     );
+    out.push_str(&table(&yield_rows(c, yields), 2));
+}
+
+/// The rows of the Monte Carlo yield table.
+pub(crate) fn yield_rows(c: &Ctx, yields: &[crate::analyze::YieldEntry]) -> Vec<Vec<String>> {
     let lu = c.lu();
     let mut rows = vec![vec![
         "joint tolerances".to_string(),
@@ -151,7 +186,7 @@ fn yield_summary(c: &Ctx, yields: &[crate::analyze::YieldEntry], out: &mut Strin
             euclid.map_or(String::new(), |p| c.len(p.max)),
         ]);
     }
-    out.push_str(&table(&rows, 2));
+    rows
 }
 
 /// The allowed errors of every branch, and the one that allows the largest.
@@ -166,66 +201,90 @@ fn branch_table_summary(
     if table_rows.is_empty() {
         return;
     }
-    let n = c.n();
     for (mi, m) in methods.iter().enumerate() {
         let _ = writeln!(
             out,
             "\nEvery branch {where_}, allowed errors for all axes at once, {}:",
             method_title(*m)
         );
-        let mut h = vec!["branch".to_string()];
-        h.extend((0..n).map(|j| c.joint_label(j)));
-        h.push("in limits".into());
-        h.extend((0..n).map(|j| format!("d{}", c.joint_label(j))));
-        let certified = table_rows
-            .iter()
-            .any(|b| b.whole_box.get(mi).is_some_and(|w| w.is_some()));
-        if certified {
-            h.extend((0..n).map(|j| format!("whole-box d{}", c.joint_label(j))));
-        }
-        let mut rows = vec![h];
-        for b in table_rows {
-            let mut r = vec![if best == Some(b.branch) {
-                format!("* {}", b.branch)
-            } else {
-                b.branch.to_string()
-            }];
-            r.extend(b.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
-            r.push(if b.within_limits {
-                "yes".into()
-            } else {
-                "NO".into()
-            });
-            match (&b.failed, b.combined.get(mi)) {
-                (None, Some(comb)) => {
-                    r.extend(comb.iter().enumerate().map(|(j, &v)| c.tol(j, v)));
-                    if let Some(Some(w)) = b.whole_box.get(mi) {
-                        r.extend(
-                            w.iter()
-                                .enumerate()
-                                .map(|(j, &v)| c.tol(j, JointTolerance::Limited(v))),
-                        );
-                    }
-                }
-                (Some(_), _) => r.push("not followed (see below)".into()),
-                (None, None) => {}
-            }
-            rows.push(r);
-        }
-        out.push_str(&table(&rows, 2));
+        out.push_str(&table(&branch_table_rows(c, mi, table_rows, best), 2));
     }
+    for line in branch_notes(methods, table_rows, best) {
+        let _ = writeln!(out, "  {line}");
+    }
+}
+
+/// One row per branch for method `mi`: joint values, limits, all-axes errors (and whole-box ones).
+pub(crate) fn branch_table_rows(
+    c: &Ctx,
+    mi: usize,
+    table_rows: &[BranchSummary],
+    best: Option<usize>,
+) -> Vec<Vec<String>> {
+    let n = c.n();
+    let mut h = vec!["branch".to_string()];
+    h.extend((0..n).map(|j| c.joint_label(j)));
+    h.push("in limits".into());
+    h.extend((0..n).map(|j| format!("d{}", c.joint_label(j))));
+    let certified = table_rows
+        .iter()
+        .any(|b| b.whole_box.get(mi).is_some_and(|w| w.is_some()));
+    if certified {
+        h.extend((0..n).map(|j| format!("whole-box d{}", c.joint_label(j))));
+    }
+    let mut rows = vec![h];
     for b in table_rows {
-        if let Some(why) = &b.failed {
-            let _ = writeln!(out, "  branch {} not followed: {why}", b.branch);
+        let mut r = vec![if best == Some(b.branch) {
+            format!("* {}", b.branch)
+        } else {
+            b.branch.to_string()
+        }];
+        r.extend(b.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
+        r.push(if b.within_limits {
+            "yes".into()
+        } else {
+            "NO".into()
+        });
+        match (&b.failed, b.combined.get(mi)) {
+            (None, Some(comb)) => {
+                r.extend(comb.iter().enumerate().map(|(j, &v)| c.tol(j, v)));
+                if let Some(Some(w)) = b.whole_box.get(mi) {
+                    r.extend(
+                        w.iter()
+                            .enumerate()
+                            .map(|(j, &v)| c.tol(j, JointTolerance::Limited(v))),
+                    );
+                }
+            }
+            (Some(_), _) => r.push("not followed (see below)".into()),
+            (None, None) => {}
         }
+        rows.push(r);
     }
+    rows
+}
+
+/// Why branches were not followed, and which is best.
+pub(crate) fn branch_notes(
+    methods: &[Method],
+    table_rows: &[BranchSummary],
+    best: Option<usize>,
+) -> Vec<String> {
+    let mut notes: Vec<String> = table_rows
+        .iter()
+        .filter_map(|b| {
+            b.failed
+                .as_ref()
+                .map(|why| format!("branch {} not followed: {why}", b.branch))
+        })
+        .collect();
     if let Some(b) = best {
-        let _ = writeln!(
-            out,
-            "  (* = branch {b}: the largest allowed box (product of the joint errors) by {})",
+        notes.push(format!(
+            "(* = branch {b}: the largest allowed box (product of the joint errors) by {})",
             methods.first().map_or("", |m| m.name())
-        );
+        ));
     }
+    notes
 }
 
 fn sum_unit(c: &Ctx) -> String {
