@@ -816,6 +816,27 @@ fn analyse_trajectory(
             samples.len()
         ));
     }
+    let near_singular: Vec<usize> = samples
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| {
+            s.tolerances
+                .first()
+                .is_some_and(|t| t.conditioning.near_singular)
+        })
+        .map(|(k, _)| k)
+        .collect();
+    if let Some(&first) = near_singular.first() {
+        warnings.push(format!(
+            "NEAR SINGULAR: {} of {} samples are near a singular configuration (Jacobian condition \
+             number above {}, or rank below 3), the first is sample {first} (u = {:.4}): the allowed \
+             joint errors there stay finite, but the inverse problem is ill-conditioned",
+            near_singular.len(),
+            samples.len(),
+            tolerance::NEAR_SINGULAR_CONDITION,
+            samples[first].u
+        ));
+    }
     let best_branch = best(&branch_table);
     Ok(TrajectoryAnalysis {
         name: t.name.clone(),

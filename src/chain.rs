@@ -124,7 +124,24 @@ impl Chain {
     ///
     /// # Behavior
     /// Every joint axis is normalised; a zero or non-finite axis, a non-finite origin or limits with
-    /// `lower > upper` are rejected with an error naming the joint.
+    /// `lower > upper` are rejected with an error naming the joint, and so are origins whose lengths
+    /// add up beyond the range of `f64` (M and the screw axes would not be finite).
+    ///
+    /// # Example
+    /// A planar R-R arm with two 1 m links, both turning about z:
+    /// ```
+    /// use chainacc::{Chain, Joint, JointKind, Pose};
+    /// use nalgebra::{Translation3, Vector3};
+    /// let joint = |name: &str, x: f64| Joint {
+    ///     name: name.into(), kind: JointKind::Continuous, limits: None, child_link: format!("{name}_link"),
+    ///     origin: Translation3::new(x, 0.0, 0.0).into(), axis_local: Vector3::z(),
+    /// };
+    /// let tip = Translation3::new(1.0, 0.0, 0.0).into();
+    /// let chain = Chain::new("rr", "base", "tip", vec![joint("j1", 0.0), joint("j2", 1.0)], tip, Pose::identity()).unwrap();
+    /// approx::assert_relative_eq!(chain.home.translation.vector, Vector3::new(2.0, 0.0, 0.0));
+    /// // Joint 2's axis passes through (1, 0, 0): v = -w x q = (0, -1, 0).
+    /// approx::assert_relative_eq!(chain.screws[1].v, Vector3::new(0.0, -1.0, 0.0));
+    /// ```
     pub fn new(
         robot_name: impl Into<String>,
         base_link: impl Into<String>,
@@ -160,6 +177,19 @@ impl Chain {
         if !pose_is_finite(&tip_offset) || !pose_is_finite(&tool) {
             return Err(Error::Chain("tip or tool transform is not finite".into()));
         }
+        // Finite origins can still add up to infinity (two of 1e308 m), and then M, the screw
+        // axes and FK hold inf or NaN. Lengths are squared in norms, so each must stay below
+        // about 1e154 m too.
+        let reach: f64 = joints
+            .iter()
+            .map(|j| j.origin.translation.vector.norm())
+            .chain([&tip_offset, &tool].map(|p| p.translation.vector.norm()))
+            .sum();
+        if !reach.is_finite() {
+            return Err(Error::Chain(
+                "the joint origins, tip and tool are too long to compute with: their lengths add up to more than 1e308 m (or one is beyond 1e154 m)".into(),
+            ));
+        }
         let mut t = Pose::identity();
         let mut screws = Vec::with_capacity(joints.len());
         for j in &joints {
@@ -184,6 +214,18 @@ impl Chain {
     }
 
     /// The same chain with another tool frame (in the tip link's frame).
+    ///
+    /// # Example
+    /// ```
+    /// use chainacc::{screw::pose_from_xyz_rpy, urdf};
+    /// use nalgebra::Vector3;
+    /// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+    /// approx::assert_relative_eq!(chain.home.translation.vector, Vector3::new(0.15, 1.6, 1.4), epsilon = 1e-12);
+    /// let longer = chain.with_tool(pose_from_xyz_rpy([0.0, 0.0, 0.1], [0.0; 3])).unwrap();
+    /// approx::assert_relative_eq!(longer.home.translation.vector, Vector3::new(0.15, 1.6, 1.5), epsilon = 1e-12);
+    /// // The joints do not move: only the home pose M changes.
+    /// assert_eq!(longer.screws, chain.screws);
+    /// ```
     pub fn with_tool(&self, tool: Pose) -> Result<Self> {
         Chain::new(
             self.robot_name.clone(),
@@ -201,6 +243,15 @@ impl Chain {
     }
 
     /// The joint types in the paper's notation, e.g. `"R-R-R"`.
+    ///
+    /// # Example
+    /// ```
+    /// use chainacc::urdf;
+    /// let rrr = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+    /// assert_eq!(rrr.type_string(), "R-R-R");
+    /// let puma = urdf::load_chain("robots/puma560.urdf", &Default::default()).unwrap();
+    /// assert_eq!(puma.type_string(), "R-R-R-R-R-R");
+    /// ```
     pub fn type_string(&self) -> String {
         self.joints
             .iter()

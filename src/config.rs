@@ -251,6 +251,24 @@ impl LoadedConfig {
     }
 
     /// Parses config text.
+    ///
+    /// # Errors
+    /// [`Error::Config`] for an empty text, a YAML syntax or type error, or an unknown key; the
+    /// message starts with the config's name, line and column.
+    ///
+    /// # Example
+    /// The URDF path is resolved against the folder of the config's path:
+    /// ```
+    /// use chainacc::config::{LoadedConfig, Source};
+    /// let yaml = "robot: { urdf: ../robots/rrr.urdf }\nallowed: { x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }\n";
+    /// let cfg = LoadedConfig::parse(yaml.into(), Source::File("configs/x.yaml".into())).unwrap();
+    /// approx::assert_relative_eq!(cfg.allowed().unwrap().0[2], 0.0125);
+    /// assert_eq!(cfg.load_chain().unwrap().dof(), 3);
+    /// // Unknown keys are rejected, with the line and column and a hint.
+    /// let err = LoadedConfig::parse("robt: {}\n".into(), Source::File("configs/x.yaml".into())).unwrap_err();
+    /// assert!(err.to_string().starts_with("configs/x.yaml:1:1: unknown field `robt`"));
+    /// assert!(err.to_string().ends_with("did you mean `robot`?"));
+    /// ```
     pub fn parse(text: String, source: Source) -> Result<Self> {
         let name = source_name(&source);
         if text.trim().is_empty() {
@@ -291,6 +309,22 @@ impl LoadedConfig {
     }
 
     /// Loads the chain the `robot:` section names.
+    ///
+    /// # Errors
+    /// [`Error::Config`] for a tool with bad units or a URDF file that does not exist; any error of
+    /// [`crate::urdf::load_chain`].
+    ///
+    /// # Example
+    /// ```
+    /// use chainacc::config::{LoadedConfig, Source};
+    /// let chain = LoadedConfig::bundled().unwrap().load_chain().unwrap();
+    /// assert_eq!((chain.tip_link.as_str(), chain.type_string().as_str()), ("link3", "R-R-R"));
+    /// // The config's tool point P at q = 0.
+    /// approx::assert_relative_eq!(chain.home.translation.vector, nalgebra::Vector3::new(0.15, 1.6, 1.4), epsilon = 1e-12);
+    /// let yaml = "robot: { urdf: missing.urdf }\nallowed: { x: 0.01, y: 0.01, z: 0.01 }\n";
+    /// let cfg = LoadedConfig::parse(yaml.into(), Source::File("configs/x.yaml".into())).unwrap();
+    /// assert!(cfg.load_chain().unwrap_err().to_string().contains("'missing.urdf' does not exist"));
+    /// ```
     pub fn load_chain(&self) -> Result<Chain> {
         let r = &self.config.robot;
         let tool = match &r.tool {

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{}: {}", one_line(&.path.display().to_string()), one_line(&.source.to_string()))]
     Io {
         /// The file.
         path: PathBuf,
@@ -17,7 +17,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The URDF text could not be parsed, or its model is not valid.
-    #[error("{origin}: {message}")]
+    #[error("{}: {}", one_line(.origin), one_line(.message))]
     Urdf {
         /// The file name (or `<string>`), with `:line` where it is known.
         origin: String,
@@ -25,10 +25,10 @@ pub enum Error {
         message: String,
     },
     /// The chain cannot be built between the requested links.
-    #[error("{0}")]
+    #[error("{}", one_line(.0))]
     Chain(String),
     /// The YAML config is malformed or inconsistent.
-    #[error("{origin}: {message}")]
+    #[error("{}: {}", one_line(.origin), one_line(.message))]
     Config {
         /// The file name, with `:line:column` where it is known.
         origin: String,
@@ -36,7 +36,7 @@ pub enum Error {
         message: String,
     },
     /// A caller passed a value that does not fit (wrong length, not finite, out of range).
-    #[error("{0}")]
+    #[error("{}", one_line(.0))]
     InvalidInput(String),
     /// Newton-Raphson inverse kinematics did not converge.
     #[error(
@@ -54,9 +54,46 @@ pub enum Error {
         target: String,
     },
     /// The tolerance problem cannot be posed as asked.
-    #[error("{0}")]
+    #[error("{}", one_line(.0))]
     Tolerance(String),
+}
+
+/// The text with its control characters escaped (a newline as `\n`): names and values quoted
+/// from a file may hold them, and a message must stay on one line.
+fn one_line(s: &str) -> std::borrow::Cow<'_, str> {
+    if s.chars().any(char::is_control) {
+        s.chars()
+            .map(|c| {
+                if c.is_control() {
+                    c.escape_debug().to_string()
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect::<String>()
+            .into()
+    } else {
+        s.into()
+    }
 }
 
 /// `Result` with chainacc's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_stay_on_one_line() {
+        let e = Error::Urdf {
+            origin: "robot.urdf:3".into(),
+            message: "parent link '\n\t' does not exist".into(),
+        };
+        assert_eq!(
+            e.to_string(),
+            "robot.urdf:3: parent link '\\n\\t' does not exist"
+        );
+        assert_eq!(Error::Chain("a\r\nb".into()).to_string(), "a\\r\\nb");
+    }
+}

@@ -4,7 +4,11 @@
 //! `q_{k+1} = q_k + dq` (eq. 3). The Jacobian is the analytic one of [`crate::jacobian`] rather
 //! than the paper's five-point finite difference (eq. 2). Square systems (3 joints for a position
 //! target, 6 for a pose) are solved by LU with partial pivoting, as in the paper; other shapes, and
-//! square systems at a singular point, by damped least squares.
+//! square systems at a singular point, by damped least squares. Steps are limited to
+//! [`IkOptions::max_step`]; at an exactly singular configuration where the step would be zero
+//! the joints are nudged (see `newton`). A target outside the workspace ends in
+//! [`Error::IkNotConverged`] with the smallest residual reached, about its distance from the
+//! workspace.
 
 use crate::chain::Chain;
 use crate::error::{Error, Result};
@@ -199,7 +203,21 @@ fn check_target(target: &Target) -> Result<()> {
     }
 }
 
-/// Runs Newton-Raphson; returns the last iterate, the iteration count and the residual norm.
+/// Joint offset (rad or m) of a nudge out of an exactly singular configuration; see [`newton`].
+const NUDGE: f64 = 1e-4;
+
+/// The most nudges in one Newton-Raphson run.
+const MAX_NUDGES: usize = 3;
+
+/// Runs Newton-Raphson; returns the converged iterate, or else the iterate with the smallest
+/// residual norm; with the number of iterations run and that residual norm.
+///
+/// At an exactly singular configuration (a stretched arm, aligned wrist axes) an error that lies in
+/// the directions the tool cannot move in to first order gives no step at all (`J^T e = 0`): the
+/// iteration would stay at the seed, although a target just inside the workspace is reachable by a
+/// second-order move (bending the elbow). When the step explains less than a thousandth of the
+/// error, the joints are nudged by [`NUDGE`] (an irregular pattern, at most [`MAX_NUDGES`] times)
+/// and the iteration goes on from there.
 fn newton(
     chain: &Chain,
     target: &Target,
@@ -210,30 +228,57 @@ fn newton(
     let n = chain.dof();
     let mut q = seed.to_vec();
     let mut dq = vec![0.0; n];
+    let (mut best_q, mut best) = (q.clone(), f64::INFINITY);
+    let mut iterations = 0;
+    let mut nudges = 0;
     for it in 0..=options.max_iterations {
         ws.update(chain, &q);
-        let residual = match target {
+        let (residual, error, explained) = match target {
             Target::Position(p) => {
                 let e = p - ws.point();
                 let r = e.norm();
-                if r < options.tolerance || it == options.max_iterations {
+                if r < options.tolerance {
                     return (q, it, r);
                 }
                 position_step(ws, &e, options.damping, &mut dq);
-                r
+                let moved: Vector3<f64> = (0..n).map(|i| ws.point_column(i) * dq[i]).sum();
+                (r, r, moved.norm())
             }
             Target::Pose(t) => {
                 let xi = screw::log(&(t * ws.pose.inverse()));
                 let r = (t.translation.vector - ws.point()).norm().max(xi.w.norm());
-                if r < options.tolerance || it == options.max_iterations {
+                if r < options.tolerance {
                     return (q, it, r);
                 }
-                pose_step(ws, &xi.to_vector(), options.damping, &mut dq);
-                r
+                let xi = xi.to_vector();
+                pose_step(ws, &xi, options.damping, &mut dq);
+                let moved: Vector6<f64> = ws
+                    .columns
+                    .iter()
+                    .zip(&dq)
+                    .map(|(c, d)| c.to_vector() * *d)
+                    .sum();
+                (r, xi.norm(), moved.norm())
             }
         };
-        if !residual.is_finite() || dq.iter().any(|v| !v.is_finite()) {
-            return (q, it, f64::INFINITY);
+        if residual < best {
+            best_q.copy_from_slice(&q);
+            best = residual;
+        }
+        iterations = it;
+        if it == options.max_iterations
+            || !residual.is_finite()
+            || dq.iter().any(|v| !v.is_finite())
+        {
+            break;
+        }
+        if explained < 1e-3 * error && nudges < MAX_NUDGES {
+            nudges += 1;
+            for (j, qi) in q.iter_mut().enumerate() {
+                let alternate = if j % 2 == 0 { 1.0 } else { -1.0 };
+                *qi += alternate * NUDGE * (1.0 + 0.37 * j as f64);
+            }
+            continue;
         }
         let largest = dq.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let scale = if largest > options.max_step {
@@ -245,7 +290,7 @@ fn newton(
             *qi += d * scale;
         }
     }
-    unreachable!("the loop returns at max_iterations")
+    (best_q, iterations, best)
 }
 
 /// `J dq = e` for the tool point: LU with partial pivoting when square and regular, else DLS.

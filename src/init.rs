@@ -333,10 +333,54 @@ fn yaml_str(s: &str) -> String {
     let reads_back = serde_yaml::from_str::<serde_yaml::Value>(s)
         .is_ok_and(|v| v == serde_yaml::Value::String(s.to_string()));
     if safe && reads_back {
-        s.to_string()
-    } else {
-        serde_json::to_string(s).unwrap_or_else(|_| format!("{s:?}"))
+        return s.to_string();
     }
+    // Double-quoted, with YAML's escapes for what it would read as a line break or refuse.
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if not_yaml_text(c) && u32::from(c) <= 0xffff => {
+                let _ = write!(out, "\\u{:04x}", u32::from(c));
+            }
+            c if not_yaml_text(c) => {
+                let _ = write!(out, "\\U{:08x}", u32::from(c));
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// A character that YAML reads as a line break (NEL, the line and paragraph separators) or does
+/// not allow in a file (control characters, U+FEFF inside, U+FFFE, U+FFFF); URDF names may hold
+/// them (`&#10;`).
+fn not_yaml_text(c: char) -> bool {
+    c.is_control()
+        || matches!(
+            c,
+            '\u{2028}' | '\u{2029}' | '\u{feff}' | '\u{fffe}' | '\u{ffff}'
+        )
+}
+
+/// `text` fit for a comment: [`not_yaml_text`] characters escaped (a newline as `\n`), so that
+/// the comment stays on its lines.
+fn comment_text(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.chars().any(not_yaml_text) {
+        return text.into();
+    }
+    text.chars()
+        .map(|c| {
+            if not_yaml_text(c) {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect::<String>()
+        .into()
 }
 
 /// The widest line the starter writes where it can wrap.
@@ -345,6 +389,7 @@ const WIDTH: usize = 99;
 /// A key line with its comment, the comment aligned at column 34 like the bundled configs; when
 /// the line is too long for that, the comment goes on its own line above it.
 fn keyed(out: &mut String, text: &str, comment: &str) {
+    let comment = &*comment_text(comment);
     if comment.is_empty() {
         let _ = writeln!(out, "{text}");
     } else if text.len() <= 32 && 35 + comment.len() <= WIDTH {
@@ -360,6 +405,7 @@ fn keyed(out: &mut String, text: &str, comment: &str) {
 
 /// A comment, wrapped at [`WIDTH`] columns, every line indented by `indent` spaces.
 fn comment_lines(out: &mut String, indent: usize, text: &str) {
+    let text = &*comment_text(text);
     let pad = " ".repeat(indent);
     // Leading spaces of `text` indent its first line only (a list item under a comment).
     let lead = text.len() - text.trim_start().len();
@@ -762,5 +808,22 @@ mod tests {
         assert_eq!(yaml_str("null"), "\"null\"");
         assert_eq!(yaml_str("1.5"), "\"1.5\"");
         assert_eq!(yaml_str("-x"), "\"-x\"");
+        // Names from a URDF can hold anything (`&#10;` is a newline): they read back exactly.
+        for name in [
+            "a\nb",
+            "tab\there",
+            "q\"uote\\",
+            "nel\u{85}ls\u{2028}",
+            "bom\u{feff}",
+            "x\u{1}",
+        ] {
+            let v: String = serde_yaml::from_str(&yaml_str(name)).unwrap();
+            assert_eq!(v, name);
+        }
+        let mut o = String::new();
+        comment_lines(&mut o, 2, "joint 'a\nb: c' and \u{2028}");
+        keyed(&mut o, "x: 1", "link '\r'");
+        assert_eq!(o.lines().count(), 2, "{o}");
+        assert!(serde_yaml::from_str::<serde_yaml::Value>(&o).is_ok());
     }
 }

@@ -183,6 +183,19 @@ impl Figure {
     /// # Errors
     /// [`Error::InvalidInput`] for a figure without panels or smaller than 200 x 200 px, or if
     /// drawing fails.
+    ///
+    /// # Example
+    /// ```
+    /// use chainacc::plot::{Dash, Figure, Panel, Series};
+    /// let points = vec![(0.0, Some(1.0)), (0.5, None), (1.0, Some(2.0))]; // None: a gap
+    /// let series = Series { name: "joint1".into(), color: [0, 114, 178], dash: Dash::Solid, right_axis: false, points };
+    /// let panel = Panel { y_label: "q [deg]".into(), series: vec![series], ..Default::default() };
+    /// let fig = Figure { title: "tiny".into(), x_label: "s [m]".into(), width: 300, height: 200, columns: 1, panels: vec![panel] };
+    /// let r = fig.render().unwrap();
+    /// assert!(r.png.starts_with(b"\x89PNG\r\n\x1a\n"));
+    /// assert!(r.svg.starts_with("<svg"));
+    /// assert!(Figure { width: 100, ..fig }.render().is_err()); // smaller than 200 x 200 px
+    /// ```
     pub fn render(&self) -> Result<Rendered> {
         if self.panels.is_empty() || self.columns == 0 || self.width < 200 || self.height < 200 {
             return Err(Error::InvalidInput(format!(

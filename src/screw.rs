@@ -52,6 +52,18 @@ impl Screw {
     /// The adjoint map of `t` applied to this screw: `Ad_T S = (R w, R v + p x R w)`.
     ///
     /// It expresses in frame `a` a screw given in frame `b`, where `t = T_ab`.
+    ///
+    /// # Example
+    /// ```
+    /// use chainacc::screw::{Screw, pose_from_xyz_rpy};
+    /// use nalgebra::Vector3;
+    /// // In frame b: the x axis through the origin. Frame b sits at (0, 0, 1) in a, turned 90 deg about z.
+    /// let s = Screw::revolute(Vector3::x(), Vector3::zeros());
+    /// let t_ab = pose_from_xyz_rpy([0.0, 0.0, 1.0], [0.0, 0.0, std::f64::consts::FRAC_PI_2]);
+    /// // In frame a: the y axis through (0, 0, 1).
+    /// let expected = Screw::revolute(Vector3::y(), Vector3::new(0.0, 0.0, 1.0));
+    /// approx::assert_relative_eq!(s.transformed(&t_ab).to_vector(), expected.to_vector(), epsilon = 1e-15);
+    /// ```
     #[inline]
     pub fn transformed(&self, t: &Pose) -> Self {
         let rw = t.rotation * self.w;
@@ -67,6 +79,19 @@ impl Screw {
     /// For `|w| = 1` this is Rodrigues' formula (Modern Robotics eq. 3.51 and 3.88, also Negrean's
     /// eq. for the matrix exponential of a revolute joint); for `w = 0` a pure translation `v theta`.
     /// The rotation part assumes `w` is a unit vector or zero, which [`crate::Chain`] guarantees.
+    ///
+    /// # Example
+    /// ```
+    /// use chainacc::Screw;
+    /// use nalgebra::{Point3, Vector3};
+    /// // A quarter turn about the z axis through (1, 0, 0) takes the origin to (1, -1, 0).
+    /// let s = Screw::revolute(Vector3::z(), Vector3::new(1.0, 0.0, 0.0));
+    /// let p = s.exp(std::f64::consts::FRAC_PI_2) * Point3::origin();
+    /// approx::assert_relative_eq!(p.coords, Vector3::new(1.0, -1.0, 0.0), epsilon = 1e-15);
+    /// // A prismatic joint translates along its direction by theta (m).
+    /// let t = Screw::prismatic(Vector3::y()).exp(0.25);
+    /// approx::assert_relative_eq!(t.translation.vector, Vector3::new(0.0, 0.25, 0.0));
+    /// ```
     #[inline]
     pub fn exp(&self, theta: f64) -> Pose {
         if self.w.norm_squared() == 0.0 {
@@ -106,6 +131,17 @@ pub fn skew(w: &Vector3<f64>) -> Matrix3<f64> {
 /// Written out by hand rather than through an Euler-angle helper because this is the classic URDF
 /// trap: intrinsic X-Y-Z composition agrees with it only when at most one angle is non-zero
 /// (see `tests/urdf_rpy_convention.rs`).
+///
+/// # Example
+/// ```
+/// use chainacc::screw::rotation_from_rpy;
+/// use nalgebra::Vector3;
+/// use std::f64::consts::FRAC_PI_2;
+/// let r = rotation_from_rpy(FRAC_PI_2, 0.0, FRAC_PI_2);
+/// // Roll about x first (z -> -y), then yaw about the fixed z (-y -> x).
+/// approx::assert_relative_eq!(r * Vector3::z(), Vector3::x(), epsilon = 1e-15);
+/// approx::assert_relative_eq!(r * Vector3::x(), Vector3::y(), epsilon = 1e-15);
+/// ```
 pub fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> Rotation3<f64> {
     let rx = Rotation3::from_axis_angle(&Vector3::x_axis(), roll);
     let ry = Rotation3::from_axis_angle(&Vector3::y_axis(), pitch);
@@ -114,6 +150,16 @@ pub fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> Rotation3<f64> {
 }
 
 /// The pose of a URDF `<origin xyz rpy>`: translation `xyz` (m), rotation [`rotation_from_rpy`].
+///
+/// # Example
+/// ```
+/// use chainacc::screw::pose_from_xyz_rpy;
+/// use nalgebra::{Point3, Vector3};
+/// // Rotate by 90 deg about z, then translate by (0, 1, 0): (1, 0, 0) goes to (0, 2, 0).
+/// let t = pose_from_xyz_rpy([0.0, 1.0, 0.0], [0.0, 0.0, std::f64::consts::FRAC_PI_2]);
+/// let p = t * Point3::new(1.0, 0.0, 0.0);
+/// approx::assert_relative_eq!(p.coords, Vector3::new(0.0, 2.0, 0.0), epsilon = 1e-15);
+/// ```
 pub fn pose_from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
     Pose::from_parts(
         Translation3::new(xyz[0], xyz[1], xyz[2]),
@@ -123,6 +169,17 @@ pub fn pose_from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
 
 /// The twist (angular first) `xi` with `exp([xi]) = T`, the matrix logarithm of a pose
 /// (Modern Robotics algorithm 3.1 and eq. 3.92). Used for the orientation residual of pose IK.
+///
+/// # Example
+/// ```
+/// use chainacc::screw::{Screw, log, pose_from_xyz_rpy};
+/// let t = pose_from_xyz_rpy([0.3, -0.2, 0.5], [0.4, -1.1, 2.0]);
+/// let xi = log(&t);
+/// // exp([xi]) = T: split xi into a unit screw axis and an angle.
+/// let theta = xi.w.norm();
+/// let axis = Screw { w: xi.w / theta, v: xi.v / theta };
+/// approx::assert_relative_eq!(axis.exp(theta).to_homogeneous(), t.to_homogeneous(), epsilon = 1e-12);
+/// ```
 pub fn log(t: &Pose) -> Screw {
     let r = t.rotation.matrix();
     let p = t.translation.vector;

@@ -168,6 +168,19 @@ impl<'de> serde::Deserialize<'de> for Quantity {
                     unit: None,
                 })
             }
+            // YAML integers beyond 64 bits (`123456789012345678901234567890`) are numbers too.
+            fn visit_i128<E: serde::de::Error>(self, v: i128) -> std::result::Result<Quantity, E> {
+                Ok(Quantity {
+                    value: v as f64,
+                    unit: None,
+                })
+            }
+            fn visit_u128<E: serde::de::Error>(self, v: u128) -> std::result::Result<Quantity, E> {
+                Ok(Quantity {
+                    value: v as f64,
+                    unit: None,
+                })
+            }
             fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<Quantity, E> {
                 Quantity::parse(v).map_err(E::custom)
             }
@@ -221,6 +234,18 @@ pub enum LengthUnit {
 }
 
 /// Display units for a report.
+///
+/// # Example
+/// ```
+/// use chainacc::{JointKind, units::{AngleUnit, DisplayUnits, LengthUnit}};
+/// let u = DisplayUnits { angle: AngleUnit::Deg, length: LengthUnit::Mm };
+/// approx::assert_relative_eq!(u.length(0.0075), 7.5);
+/// approx::assert_relative_eq!(u.angle(std::f64::consts::PI), 180.0);
+/// assert_eq!(u.joint(JointKind::Prismatic, 0.25), 250.0);
+/// assert_eq!((u.length_label(), u.joint_label(JointKind::Revolute)), ("mm", "deg"));
+/// // The default is deg and m.
+/// assert_eq!(DisplayUnits::default().length(0.0075), 0.0075);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DisplayUnits {
@@ -319,5 +344,14 @@ mod tests {
                 .to_si(Dimension::Length, "x")
                 .is_err()
         );
+    }
+
+    #[test]
+    fn reads_integers_of_any_size() {
+        let v: Vec<Quantity> =
+            serde_yaml::from_str("[1, -2, 123456789012345678901234567890, -123456789012345678901]")
+                .unwrap();
+        assert_eq!(v[2].value, 1.2345678901234568e29);
+        assert_eq!(v[3].value, -1.2345678901234568e20);
     }
 }

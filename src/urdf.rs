@@ -2,7 +2,9 @@
 //!
 //! urdf-rs parses the XML; this module then checks the model and names the joint or link at fault
 //! (with its line in the file): duplicate names, a joint whose parent or child link is missing, a
-//! link with two parents, a zero or non-finite axis or origin, `lower > upper`, and on the chosen
+//! link with two parents, a zero or non-finite axis or origin, a word that is not a number in an
+//! `xyz` or `rpy` (which urdf-rs would skip), a revolute or prismatic joint without `<limit>`
+//! (which urdf-rs would lock at 0), `lower > upper`, and on the chosen
 //! path a floating, planar, spherical or mimic joint. Mesh files and `package://` URIs are never
 //! opened.
 
@@ -245,6 +247,12 @@ pub fn parse_robot(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
     if !text.contains("<robot") {
         return Err(err("XML but not a URDF: there is no <robot> element".into()));
     }
+    if let Some((line, message)) = malformed_number_list(text) {
+        return Err(Error::Urdf {
+            origin: format!("{origin}:{line}"),
+            message,
+        });
+    }
     urdf_rs::read_from_string(text).map_err(|e| {
         let msg = one_line(&e.to_string());
         if msg == "No elements found" {
@@ -265,6 +273,87 @@ fn is_xacro(text: &str, origin: &str) -> bool {
     origin.to_ascii_lowercase().ends_with(".xacro")
         || text.contains("<xacro:")
         || (text.contains("xmlns:xacro") && (text.contains("${") || text.contains("$(")))
+}
+
+/// The first `xyz`, `rpy` or `quat_xyzw` attribute with a word that is not a number, as its line
+/// and a message. urdf-rs skips such words: it reads `xyz="1 x 0 0"` as (1, 0, 0), and a typo in an
+/// axis or an origin would silently give another robot. Comments, CDATA sections and declarations
+/// are skipped; a tag this scan cannot follow ends it (the XML parser then reports the error).
+fn malformed_number_list(text: &str) -> Option<(usize, String)> {
+    let b = text.as_bytes();
+    let space = |j: usize| j < b.len() && b[j].is_ascii_whitespace();
+    let mut i = 0;
+    while let Some(off) = text[i..].find('<') {
+        let start = i + off;
+        let tail = &text[start..];
+        let skip = [
+            ("<!--", "-->"),
+            ("<![CDATA[", "]]>"),
+            ("<?", "?>"),
+            ("<!", ">"),
+        ]
+        .into_iter()
+        .find(|(open, _)| tail.starts_with(open));
+        if let Some((_, close)) = skip {
+            i = start + tail.find(close)? + close.len();
+            continue;
+        }
+        let mut j = start + 1;
+        while j < b.len() && !b[j].is_ascii_whitespace() && !b"<>/".contains(&b[j]) {
+            j += 1;
+        }
+        let tag = &text[start + 1..j];
+        loop {
+            while space(j) {
+                j += 1;
+            }
+            if j >= b.len() || b"<>/".contains(&b[j]) {
+                break;
+            }
+            let name_start = j;
+            while j < b.len() && !b[j].is_ascii_whitespace() && !b"=<>".contains(&b[j]) {
+                j += 1;
+            }
+            let name = &text[name_start..j];
+            while space(j) {
+                j += 1;
+            }
+            if j >= b.len() || b[j] != b'=' {
+                break;
+            }
+            j += 1;
+            while space(j) {
+                j += 1;
+            }
+            if j >= b.len() || (b[j] != b'"' && b[j] != b'\'') {
+                break;
+            }
+            let quote = b[j] as char;
+            let value_start = j + 1;
+            j = value_start + text[value_start..].find(quote)?;
+            let value = &text[value_start..j];
+            j += 1;
+            if value.contains('<') {
+                return None; // not XML: an attribute value cannot hold '<' (a quote is missing)
+            }
+            if matches!(name, "xyz" | "rpy" | "quat_xyzw")
+                && let Some(word) = value.split_whitespace().find(|w| w.parse::<f64>().is_err())
+            {
+                let line = text[..value_start].matches('\n').count() + 1;
+                let mut value = one_line(value);
+                if value.chars().count() > 60 {
+                    value = value.chars().take(57).collect::<String>() + "...";
+                }
+                let word: String = word.chars().take(40).collect();
+                return Some((
+                    line,
+                    format!("<{tag} {name}=\"{value}\">: '{word}' is not a number"),
+                ));
+            }
+        }
+        i = j.max(start + 1);
+    }
+    None
 }
 
 fn one_line(s: &str) -> String {
@@ -603,6 +692,30 @@ fn build_chain(
             urdf_rs::JointType::Planar => return Err(on_path("planar")),
             urdf_rs::JointType::Spherical => return Err(on_path("spherical")),
         };
+        // urdf-rs gives a joint without <limit> (which URDF requires for these) the limit 0 .. 0
+        // with no effort and no velocity: a joint locked at 0, which is never what the file meant.
+        let l = &j.limit;
+        if kind != JointKind::Continuous && [l.lower, l.upper, l.effort, l.velocity] == [0.0; 4] {
+            return Err(doc.error(
+                "joint",
+                &j.name,
+                format!(
+                    "joint '{}' on the chain has no <limit> (or an all-zero one): a {} joint needs \
+                     <limit lower=... upper=... effort=... velocity=...>{}",
+                    j.name,
+                    if kind == JointKind::Revolute {
+                        "revolute"
+                    } else {
+                        "prismatic"
+                    },
+                    if kind == JointKind::Revolute {
+                        " (or type=\"continuous\" for no limits)"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
+        }
         let limits = match kind {
             JointKind::Continuous => None,
             _ if j.limit.lower.is_infinite() && j.limit.upper.is_infinite() => None,
@@ -650,5 +763,19 @@ mod tests {
         assert_eq!(find_element_line(text, "joint", "a"), Some(3));
         assert_eq!(find_element_line(text, "link", "a"), Some(2));
         assert_eq!(find_element_line(text, "joint", "b"), None);
+    }
+
+    #[test]
+    fn finds_words_that_are_not_numbers() {
+        let text = "<robot name=\"r\">\n<!-- <origin xyz=\"a b c\"/> -->\n<joint name=\"j\">\n  <axis xyz = '1 x 0 0'/>";
+        assert_eq!(
+            malformed_number_list(text),
+            Some((4, "<axis xyz=\"1 x 0 0\">: 'x' is not a number".into()))
+        );
+        assert_eq!(
+            malformed_number_list("<origin xyz=\"1 -2e-3 inf\" rpy=\"0 0\"/>"),
+            None
+        );
+        assert_eq!(malformed_number_list("<origin xyz=\"1 2 3"), None);
     }
 }

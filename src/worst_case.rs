@@ -176,6 +176,20 @@ fn check_box(chain: &Chain, q: &[f64], dq: &[f64]) -> Result<()> {
 }
 
 /// The first-order estimates and the proven bound over the box `q +/- dq`.
+///
+/// # Errors
+/// [`Error::InvalidInput`] as for [`worst_case()`].
+///
+/// # Example
+/// ```
+/// use chainacc::{urdf, worst_case};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let q: Vec<f64> = [15.123148, 36.939668, -78.679049f64].iter().map(|d| d.to_radians()).collect();
+/// // The paper's equal errors for z use up the 12.5 mm allowed along z, to first order.
+/// let b = worst_case::bounds(&chain, &q, &[0.3215568f64.to_radians(); 3]).unwrap();
+/// approx::assert_relative_eq!(b.first_order[2], 0.0125, epsilon = 1e-8);
+/// assert!(b.remainder > 0.0 && b.axis(2) == b.first_order[2] + b.remainder);
+/// ```
 pub fn bounds(chain: &Chain, q: &[f64], dq: &[f64]) -> Result<Bounds> {
     check_box(chain, q, dq)?;
     let mut ws = Workspace::new(chain);
@@ -198,6 +212,21 @@ pub fn bounds(chain: &Chain, q: &[f64], dq: &[f64]) -> Result<Bounds> {
 ///
 /// # Returns
 /// The error (m), the joint offsets where it occurs, and whether that is a corner.
+///
+/// # Errors
+/// [`Error::InvalidInput`] as for [`worst_case()`].
+///
+/// # Example
+/// ```
+/// use chainacc::{urdf, worst_case::{self, ErrorMeasure}};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let q: Vec<f64> = [15.123148, 36.939668, -78.679049f64].iter().map(|d| d.to_radians()).collect();
+/// let dq = [0.3215568f64.to_radians(); 3];
+/// let (dz, at, at_corner) = worst_case::sampled_error(&chain, &q, &dq, ErrorMeasure::Axis(2), &Default::default()).unwrap();
+/// // The worst z error is at a corner, just outside 12.5 mm, and below the proven bound.
+/// assert!(at_corner && at.iter().all(|d| d.abs() == dq[0]));
+/// assert!(dz > 0.0125 && dz <= worst_case::bounds(&chain, &q, &dq).unwrap().axis(2));
+/// ```
 pub fn sampled_error(
     chain: &Chain,
     q: &[f64],

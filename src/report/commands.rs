@@ -25,6 +25,15 @@ fn joint_units(chain: &Chain) -> Vec<&'static str> {
 }
 
 /// The chain as a table: joints, types, axes, limits, screw axes, and the home pose.
+///
+/// # Example
+/// ```
+/// use chainacc::{report::commands::chain_text, units::DisplayUnits, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let text = chain_text(&chain, &DisplayUnits::default());
+/// assert!(text.starts_with("robot 'rrr', chain base_link -> tool_point: 3 joints, R-R-R\n"));
+/// assert!(text.contains("home pose M of the tool frame (q = 0):\n  position (0.150000, 1.600000, 1.400000) m"));
+/// ```
 pub fn chain_text(chain: &Chain, u: &DisplayUnits) -> String {
     let mut out = format!(
         "robot '{}', chain {} -> {}: {} joints, {}\n",
@@ -139,6 +148,18 @@ pub fn pose_json(q: &[f64], t: &Pose) -> Value {
 }
 
 /// IK solutions as a table: one row per branch with limits flag, iterations and residual.
+///
+/// # Example
+/// ```
+/// use chainacc::{ik, report::commands::solutions_text, units::DisplayUnits, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let target = ik::Target::Position(nalgebra::Vector3::new(-0.25, 1.5, 1.5));
+/// let sols = ik::solve_all(&chain, &target, &Default::default()).unwrap();
+/// let text = solutions_text(&chain, &DisplayUnits::default(), &sols);
+/// assert_eq!(text.lines().count(), 5); // a header and the four branches
+/// assert!(text.lines().next().unwrap().trim_start().starts_with("branch  joint1 [deg]"));
+/// assert!(text.contains("15.123148     36.939668    -78.679049"));
+/// ```
 pub fn solutions_text(chain: &Chain, u: &DisplayUnits, sols: &[IkSolution]) -> String {
     table(&branch_rows(&Ctx::of_chain(chain, *u), sols, None), 2)
 }
@@ -148,7 +169,8 @@ pub fn solutions_json(chain: &Chain, sols: &[IkSolution]) -> Value {
     json!({"joint_names": joint_names(chain), "joint_units": joint_units(chain), "solutions": sols})
 }
 
-/// The allowed joint errors of each configuration as text, with the corner check's counts.
+/// The allowed joint errors of each configuration as text, with the corner check's counts and the
+/// Jacobian's conditioning (a NEAR SINGULAR warning where it applies).
 pub fn tolerance_text(
     chain: &Chain,
     u: &DisplayUnits,
@@ -201,6 +223,11 @@ pub fn tolerance_text(
         row.push(count(&r.combined_corners));
         rows.push(row);
         out.push_str(&table(&rows, 2));
+        let k = &r.tolerances.conditioning;
+        let _ = writeln!(out, "  {}", super::summary::conditioning_line(&c, k));
+        for line in super::summary::singular_warning(k) {
+            let _ = writeln!(out, "  {line}");
+        }
         if let Some(cert) = &r.certified {
             out.push_str(&certified_text(&c, cert));
         }
@@ -263,6 +290,7 @@ pub fn tolerance_json(
                     "joint_errors": a.joints,
                 })).collect::<Vec<_>>(),
                 "all_axes": r.tolerances.combined,
+                "conditioning": r.tolerances.conditioning,
                 "corners_outside": r.corners.iter().map(|t| t.outside).collect::<Vec<_>>(),
                 "corner_max_excess_m": r.corners.iter().map(CornerTable::max_excess).collect::<Vec<_>>(),
                 "certified": r.certified.as_ref().map(certified_json),
@@ -273,7 +301,8 @@ pub fn tolerance_json(
         "method": method.name(),
         "joint_names": joint_names(chain),
         "joint_units": joint_units(chain),
-        "units": "joint values and joint errors in joint_units (rad or m); lengths in m; null = unconstrained",
+        "units": "joint values and joint errors in joint_units (rad or m); lengths in m; null = unconstrained; \
+                  conditioning: singular values of the tool-point Jacobian in m per joint unit, condition_number null when the rank is below 3",
         "solutions": sols,
     })
 }

@@ -6,7 +6,8 @@ use crate::error::{Error, Result};
 use crate::tolerance::{AXES, JointTolerance};
 use std::path::{Path, PathBuf};
 
-/// The CSV of one trajectory: path parameter, tool point, joints, and every per-axis tolerance.
+/// The CSV of one trajectory: path parameter, tool point, joints, every per-axis tolerance, and
+/// (last) the Jacobian condition number, empty where it is undefined.
 pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
     let c = ctx(a);
     let n = a.chain.joints.len();
@@ -55,6 +56,8 @@ pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
             }
         }
     }
+    // Last, so that the columns before it keep their places; empty when undefined (rank < 3).
+    h.push("condition_number".into());
     w.write_record(&h).map_err(csv_err)?;
     for s in &t.samples {
         let mut r = vec![format!("{:.6}", s.u), c.len(s.s)];
@@ -97,6 +100,12 @@ pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
                 }
             }
         }
+        r.push(
+            s.tolerances
+                .first()
+                .and_then(|t| t.conditioning.condition_number)
+                .map_or(String::new(), |k| k.to_string()),
+        );
         w.write_record(&r).map_err(csv_err)?;
     }
     w.into_inner()
@@ -184,6 +193,25 @@ pub fn summary_json(a: &Analysis, config_name: &str, config_text: &str) -> Resul
 }
 
 /// Every output file of an analysis: `(file name, contents)`.
+///
+/// The JSON summary, a corner table per point, a CSV and two figures (PNG and SVG) per trajectory,
+/// and the HTML report.
+///
+/// # Example
+/// A config with one point and one short trajectory (cheap to analyse):
+/// ```
+/// use chainacc::config::{LoadedConfig, Source};
+/// let yaml = "robot: { urdf: ../robots/rrr.urdf }\n\
+///             allowed: { x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }\n\
+///             points: [{ name: P0, position: [-0.25, 1.5, 1.5] }]\n\
+///             trajectories: [{ name: AB, line: { from: [-0.5, 1.5, 1.5], to: [0, 1.5, 1.5] }, samples: 3 }]\n";
+/// let cfg = LoadedConfig::parse(yaml.into(), Source::File("configs/x.yaml".into())).unwrap();
+/// let a = chainacc::analyze::run(&cfg).unwrap();
+/// let files = chainacc::report::output_files(&a, &cfg.name(), &cfg.text).unwrap();
+/// let names: Vec<&str> = files.iter().map(|(name, _)| name.as_str()).collect();
+/// assert_eq!(names, ["summary.json", "P0_corners.csv", "AB.csv", "AB_joints.png", "AB_joints.svg",
+///                    "AB_tolerances.png", "AB_tolerances.svg", "report.html"]);
+/// ```
 pub fn output_files(
     a: &Analysis,
     config_name: &str,
@@ -215,15 +243,30 @@ pub fn output_files(
 
 /// Writes every file into `dir` so that a failure leaves no partial file: each is written to a
 /// temporary name in `dir` first, and only when all are complete are they renamed into place.
+/// A run killed while writing can leave its temporary files (`.NAME.tmp-PID`); the next call
+/// removes those of the names it writes, and a run killed while renaming leaves some files from
+/// the old run and some from the new, each of them complete.
 ///
 /// # Returns
 /// The paths written.
+///
+/// # Example
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let files = vec![("a.txt".to_string(), b"one".to_vec()), ("b.csv".to_string(), b"x,y\n".to_vec())];
+/// let written = chainacc::report::write_atomically(dir.path(), &files).unwrap();
+/// assert_eq!(written, [dir.path().join("a.txt"), dir.path().join("b.csv")]);
+/// assert_eq!(std::fs::read(&written[1]).unwrap(), b"x,y\n");
+/// // No temporary file is left behind.
+/// assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+/// ```
 pub fn write_atomically(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| Error::Io { path, source }
     };
     std::fs::create_dir_all(dir).map_err(io(dir))?;
+    remove_stale_temporaries(dir, files);
     let mut temps: Vec<(PathBuf, PathBuf)> = Vec::new();
     let result = (|| {
         for (name, bytes) in files {
@@ -251,4 +294,44 @@ pub fn write_atomically(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<P
         }
     }
     result
+}
+
+/// Removes the temporary files that a killed run (SIGKILL, power loss) left in `dir`: the names
+/// [`write_atomically`] gives them, `.NAME.tmp-PID` for a NAME about to be written, from a process
+/// that no longer runs (on Linux, no `/proc/PID`; elsewhere, untouched for ten minutes). Other
+/// files are never touched, and failures are ignored: a stale temporary file is only clutter.
+fn remove_stale_temporaries(dir: &Path, files: &[(String, Vec<u8>)]) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let own = std::process::id().to_string();
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else {
+            continue;
+        };
+        let Some((stem, pid)) = name.strip_prefix('.').and_then(|n| n.rsplit_once(".tmp-")) else {
+            continue;
+        };
+        if pid.is_empty()
+            || !pid.bytes().all(|b| b.is_ascii_digit())
+            || pid == own
+            || !files.iter().any(|(f, _)| f == stem)
+        {
+            continue;
+        }
+        let gone = if Path::new("/proc/self").exists() {
+            !Path::new("/proc").join(pid).exists()
+        } else {
+            entry
+                .metadata()
+                .and_then(|m| m.modified())
+                .ok()
+                .and_then(|t| t.elapsed().ok())
+                .is_some_and(|age| age.as_secs() > 600)
+        };
+        if gone && entry.file_type().is_ok_and(|t| t.is_file()) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }

@@ -8,7 +8,10 @@
 //! are self-closed and text is escaped with [`escape`].
 
 use super::commands::certified_rows;
-use super::summary::{allocation_rows, branch_notes, branch_table_rows, yield_rows};
+use super::summary::{
+    allocation_rows, branch_notes, branch_table_rows, conditioning_line, path_conditioning_line,
+    singular_warning, yield_rows,
+};
 use super::{Ctx, branch_rows, ctx, method_title, signs_text};
 use crate::analyze::BranchSummary;
 use crate::analyze::{Analysis, MethodResult, PointAnalysis, TrajectoryAnalysis};
@@ -19,6 +22,12 @@ use crate::verify::CornerTable;
 use std::fmt::Write as _;
 
 /// Escapes text for HTML element content and attribute values: `& < > " '`.
+///
+/// # Example
+/// ```
+/// use chainacc::report::html::escape;
+/// assert_eq!(escape(r#"a < b && "c" > 'd'"#), "a &lt; b &amp;&amp; &quot;c&quot; &gt; &#39;d&#39;");
+/// ```
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
@@ -152,6 +161,20 @@ fn rows_table(
 }
 
 /// The self-contained HTML report of an analysis, with the figures of every trajectory inline.
+///
+/// # Example
+/// A config with one point and no trajectory, so no figures:
+/// ```
+/// use chainacc::config::{LoadedConfig, Source};
+/// let yaml = "robot: { urdf: ../robots/rrr.urdf }\n\
+///             allowed: { x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }\n\
+///             points: [{ name: P0, position: [-0.25, 1.5, 1.5] }]\n";
+/// let cfg = LoadedConfig::parse(yaml.into(), Source::File("configs/x.yaml".into())).unwrap();
+/// let a = chainacc::analyze::run(&cfg).unwrap();
+/// let html = chainacc::report::html::report_html(&a, &cfg.name(), &cfg.text, &[]);
+/// assert!(html.starts_with("<!DOCTYPE html>") && html.ends_with("</html>\n"));
+/// assert!(html.contains("<title>chainacc report: configs/x.yaml</title>"));
+/// ```
 pub fn report_html(
     a: &Analysis,
     config_name: &str,
@@ -300,6 +323,18 @@ fn point_section(c: &Ctx, methods: &[Method], p: &PointAnalysis, out: &mut Strin
     );
     let rows = branch_rows(c, &p.branches, Some(p.chosen));
     rows_table(out, &rows, |i| (i == p.chosen).then_some("chosen"));
+    if let Some(m) = p.results.first() {
+        let k = &m.tolerances.conditioning;
+        let _ = writeln!(out, "<p>{}</p>", escape(&conditioning_line(c, k)));
+        let warning = singular_warning(k);
+        if !warning.is_empty() {
+            let _ = writeln!(
+                out,
+                "<p class=\"warning\">{}</p>",
+                escape(&warning.join(" "))
+            );
+        }
+    }
     let q = &p.branches[p.chosen].q;
     for m in &p.results {
         method_section(c, m, q, out);
@@ -479,6 +514,9 @@ fn trajectory_section(
     );
     for w in &t.warnings {
         let _ = writeln!(out, "<p class=\"warning\">warning: {}</p>", escape(w));
+    }
+    if let Some(line) = path_conditioning_line(c, t) {
+        let _ = writeln!(out, "<p class=\"note\">{}.</p>", escape(&line));
     }
     if let Some(f) = figures {
         inline_svg(&f.joints, out);

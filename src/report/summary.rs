@@ -2,11 +2,25 @@
 
 use super::{Ctx, branch_rows, ctx, method_title, signs_text, table};
 use crate::analyze::{Analysis, BranchSummary, MethodResult, PointAnalysis, TrajectoryAnalysis};
-use crate::tolerance::{JointTolerance, Method, Tolerances};
+use crate::tolerance::{Conditioning, JointTolerance, Method, NEAR_SINGULAR_CONDITION, Tolerances};
 use crate::verify::CornerTable;
 use std::fmt::Write as _;
 
 /// The readable terminal summary of an analysis.
+///
+/// # Example
+/// A config with one point (cheap; the bundled config also follows three trajectories):
+/// ```
+/// use chainacc::config::{LoadedConfig, Source};
+/// let yaml = "robot: { urdf: ../robots/rrr.urdf }\n\
+///             allowed: { x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }\n\
+///             points: [{ name: P0, position: [-0.25, 1.5, 1.5] }]\n";
+/// let cfg = LoadedConfig::parse(yaml.into(), Source::File("configs/x.yaml".into())).unwrap();
+/// let text = chainacc::report::summary(&chainacc::analyze::run(&cfg).unwrap(), &cfg.name());
+/// assert!(text.starts_with("chainacc analyze configs/x.yaml\nrobot 'rrr' (R-R-R)"));
+/// assert!(text.contains("== Point P0 at (-0.250000, 1.500000, 1.500000) m =="));
+/// assert!(text.contains("multi-start): 4 branches"));
+/// ```
 pub fn summary(a: &Analysis, config_name: &str) -> String {
     let c = ctx(a);
     let mut out = String::new();
@@ -80,6 +94,13 @@ fn point_summary(c: &Ctx, methods: &[Method], p: &PointAnalysis, out: &mut Strin
         );
     }
     let _ = writeln!(out, "  (* = the analysed branch)");
+    if let Some(m) = p.results.first() {
+        let k = &m.tolerances.conditioning;
+        let _ = writeln!(out, "{}", conditioning_line(c, k));
+        for line in singular_warning(k) {
+            let _ = writeln!(out, "  {line}");
+        }
+    }
     let q = &p.branches[p.chosen].q;
     for m in &p.results {
         method_summary(c, m, q, out);
@@ -506,8 +527,128 @@ fn trajectory_summary(c: &Ctx, methods: &[Method], t: &TrajectoryAnalysis, out: 
         t.best_branch,
         out,
     );
+    if let Some(line) = path_conditioning_line(c, t) {
+        let _ = writeln!(out, "{line}");
+    }
     for w in &t.warnings {
         let _ = writeln!(out, "  warning: {w}");
+    }
+}
+
+/// A singular value or a condition number: 6 decimals, or 4 significant digits in exponent form
+/// when below 1e-3 or from 1e4 on.
+fn magnitude_text(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if (1e-3..1e4).contains(&v.abs()) {
+        format!("{v:.6}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// A condition number: 2 decimals, or exponent form from 1e4 on.
+fn condition_text(k: f64) -> String {
+    if k < 1e4 {
+        format!("{k:.2}")
+    } else {
+        format!("{k:.3e}")
+    }
+}
+
+fn direction_text(d: &[f64; 3]) -> String {
+    format!("({:.6}, {:.6}, {:.6})", d[0], d[1], d[2])
+}
+
+/// `Jacobian condition number 5.82 (singular values 1.723835, 1.517915, 0.296266 m/rad)`, or
+/// `undefined, rank 2 of 3` in place of the number.
+pub(crate) fn conditioning_line(c: &Ctx, k: &Conditioning) -> String {
+    let number = match k.condition_number {
+        Some(v) => condition_text(v),
+        None => format!("undefined, rank {} of 3", k.rank),
+    };
+    format!(
+        "Jacobian condition number {number} (singular values {} {})",
+        k.singular_values
+            .iter()
+            .map(|&v| magnitude_text(v))
+            .collect::<Vec<_>>()
+            .join(", "),
+        sum_unit(c)
+    )
+}
+
+/// The near-singular warning, one string per line; empty when the configuration is not near
+/// singular.
+pub(crate) fn singular_warning(k: &Conditioning) -> Vec<String> {
+    if !k.near_singular {
+        return Vec::new();
+    }
+    let first = match k.condition_number {
+        None => format!(
+            "warning: NEAR SINGULAR (rank {} of 3): the tool point cannot move along {} (base frame, \
+             to first order).",
+            k.rank,
+            k.immobile_directions
+                .iter()
+                .map(direction_text)
+                .collect::<Vec<_>>()
+                .join(" nor along ")
+        ),
+        Some(v) => format!(
+            "warning: NEAR SINGULAR: Jacobian condition number {} is above {}: the tool point \
+             barely moves along {} (base frame).",
+            condition_text(v),
+            NEAR_SINGULAR_CONDITION,
+            direction_text(&k.weakest_direction)
+        ),
+    };
+    vec![
+        first,
+        "The allowed joint errors are the first-order rule's and stay finite, but the inverse \
+         problem is ill-conditioned: along that direction the tool point moves at second order at \
+         most, which first order does not see; rely on the corner check and the whole-box \
+         (certified) values."
+            .into(),
+    ]
+}
+
+/// The largest Jacobian condition number along a trajectory and where; `None` without samples.
+pub(crate) fn path_conditioning_line(c: &Ctx, t: &TrajectoryAnalysis) -> Option<String> {
+    let ks: Vec<(&Conditioning, f64)> = t
+        .samples
+        .iter()
+        .filter_map(|s| s.tolerances.first().map(|m| (&m.conditioning, s.s)))
+        .collect();
+    let singular: Vec<f64> = ks
+        .iter()
+        .filter(|(k, _)| k.condition_number.is_none())
+        .map(|(_, s)| *s)
+        .collect();
+    let finite = ks
+        .iter()
+        .filter_map(|(k, s)| k.condition_number.map(|v| (v, *s)))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    let largest = finite.map(|(v, s)| {
+        format!(
+            "largest {} at s = {} {}",
+            condition_text(v),
+            c.len(s),
+            c.lu()
+        )
+    });
+    match (singular.first(), largest) {
+        (None, None) => None,
+        (None, Some(l)) => Some(format!("Jacobian condition number along the path: {l}")),
+        (Some(s), l) => Some(format!(
+            "Jacobian condition number along the path: undefined (rank below 3) at {} of {} \
+             samples, the first at s = {} {}{}",
+            singular.len(),
+            ks.len(),
+            c.len(*s),
+            c.lu(),
+            l.map_or(String::new(), |l| format!("; elsewhere {l}"))
+        )),
     }
 }
 
