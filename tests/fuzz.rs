@@ -726,7 +726,7 @@ fn strict_joints(text: &str) -> Result<HashMap<String, StrictJoint>, (Refusal, S
     }
     let num = |e: String| (Refusal::Number, e);
     // Names with tabs and newlines as spaces (see compare_with_strict).
-    let xml = |s: &str| s.replace(['\t', '\n', '\r'], " ");
+    let xml = xml_name;
     let mut out = HashMap::new();
     for j in robot.children().filter(|c| c.has_tag_name("joint")) {
         let name = xml(j.attribute("name").unwrap_or_default());
@@ -791,6 +791,12 @@ fn strict_joints(text: &str) -> Result<HashMap<String, StrictJoint>, (Refusal, S
     Ok(out)
 }
 
+/// A name as XML reads an attribute value: line ends (`\r\n`, `\r`) as `\n`, then tabs and
+/// newlines as spaces. RustyXML, under urdf-rs, keeps them; names are compared in this form.
+fn xml_name(s: &str) -> String {
+    s.replace("\r\n", "\n").replace(['\t', '\n', '\r'], " ")
+}
+
 /// How the strict reader judged a chain chainacc loaded.
 enum Verdict {
     Agrees,
@@ -806,7 +812,7 @@ fn compare_with_strict(text: &str, chain: &Chain, q: &[f64]) -> Result<Verdict, 
     };
     // XML turns a tab or a newline in an attribute value into a space; RustyXML (under urdf-rs)
     // keeps it. Names are compared as XML reads them.
-    let xml = |s: &str| s.replace(['\t', '\n', '\r'], " ");
+    let xml = xml_name;
     let (tip, base) = (xml(&chain.tip_link), xml(&chain.base_link));
     let mut path = Vec::new();
     let mut link = tip.as_str();
@@ -2662,4 +2668,74 @@ fn random_chains_through_urdf_text() {
             })
         },
     );
+}
+
+// ---------------------------------------------------------------------------------------------
+// What the fuzzing found, as plain regression tests
+// ---------------------------------------------------------------------------------------------
+
+/// A two-joint URDF: the first joint 1e308 m out, the second (`name`) with this origin, axis and
+/// limit element.
+fn two_joints(name: &str, origin: &str, axis: &str, limit: &str) -> String {
+    format!(
+        r#"<robot name="r">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="revolute">
+    <parent link="a"/><child link="b"/>
+    <origin xyz="1e308 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="{name}" type="revolute">
+    <parent link="b"/><child link="c"/>
+    <origin xyz="{origin}"/>
+    <axis xyz="{axis}"/>{limit}
+  </joint>
+</robot>"#
+    )
+}
+
+const LIMIT: &str = r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#;
+
+#[test]
+fn fixes_found_by_fuzzing() {
+    let load = |t: &str| urdf::chain_from_str(t, "r.urdf", &ChainSpec::default());
+    // Finite origins whose lengths add up to infinity: refused, not a chain with a NaN M.
+    let e = load(&two_joints("j2", "1e308 0 0", "0 0 1", LIMIT)).unwrap_err();
+    assert!(e.to_string().contains("too long to compute with"), "{e}");
+    assert!(load(&two_joints("j2", "-1e308 0 0", "0 0 1", LIMIT)).is_err());
+    let ok = |origin: &str, axis: &str, limit: &str| {
+        two_joints("j2", origin, axis, limit).replace("1e308 0 0", "0 0 0")
+    };
+    assert!(load(&ok("1 0 0", "0 0 1", LIMIT)).is_ok());
+    // A word that is not a number in an axis: refused with its line (urdf-rs would skip it).
+    let e = load(&ok("1 0 0", "1 x 0 0", LIMIT))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(e, "r.urdf:11: <axis xyz=\"1 x 0 0\">: 'x' is not a number");
+    // A revolute joint without <limit> on the chain: refused (urdf-rs would lock it at 0).
+    let e = load(&ok("1 0 0", "0 0 1", "")).unwrap_err().to_string();
+    assert!(e.contains("joint 'j2' on the chain has no <limit>"), "{e}");
+    // A newline in a name: the message stays on one line, and `init` writes a config that parses
+    // and names the chain's links exactly.
+    let text = ok("1 0 0", "0 0 1", LIMIT).replace("\"c\"", "\"c&#10;d\"");
+    let e = urdf::chain_from_str(
+        &text,
+        "r.urdf",
+        &ChainSpec {
+            tip: Some("nowhere".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(!e.contains('\n') && e.contains("c\\nd"), "{e}");
+    let chain = load(&text).unwrap();
+    assert_eq!(chain.tip_link, "c\nd");
+    let starter = chainacc::init::starter_config(&chain, "r.urdf", &Default::default());
+    let cfg = LoadedConfig::parse(starter, Source::File("starter.yaml".into())).unwrap();
+    assert_eq!(cfg.config.robot.tip.as_deref(), Some("c\nd"));
+    // An integer beyond 64 bits is a number.
+    let yaml = base_config().replace("x: 7.5 mm", "x: 123456789012345678901234567890");
+    let cfg = LoadedConfig::parse(yaml, Source::File("c.yaml".into())).unwrap();
+    assert_eq!(cfg.allowed().unwrap().0[0], 1.2345678901234568e29);
 }
