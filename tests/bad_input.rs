@@ -256,6 +256,20 @@ fn infinite_origin() {
 }
 
 #[test]
+fn infinite_axis() {
+    joint_error("inf_axis.urdf", "joint2", &["axis", "inf"]);
+}
+
+#[test]
+fn nan_origin() {
+    joint_error(
+        "nan_origin.urdf",
+        "joint2",
+        &["origin", "NaN", "not finite"],
+    );
+}
+
+#[test]
 fn lower_limit_above_upper_limit() {
     joint_error(
         "lower_above_upper.urdf",

@@ -23,7 +23,7 @@ const OLD_SAMPLES: usize = 11;
 const NEW_SAMPLES: usize = 30;
 /// The number of kills, and the time they may take in all (the delays shrink to fit).
 const KILLS: usize = 20;
-const KILL_BUDGET: Duration = Duration::from_secs(10);
+const KILL_BUDGET: Duration = Duration::from_secs(8);
 
 fn repo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
