@@ -12,20 +12,8 @@ use nalgebra::Matrix3xX;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
-const DA: [f64; 3] = [0.0075, 0.0075, 0.0125];
-
-fn path(rel: &str) -> String {
-    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn rrr() -> (Chain, Vec<f64>) {
-    let chain = urdf::load_chain(path("robots/rrr.urdf"), &Default::default()).unwrap();
-    let q = [15.123148f64, 36.939668, -78.679049]
-        .iter()
-        .map(|d| d.to_radians())
-        .collect();
-    (chain, q)
-}
+mod common;
+use common::{DA, path, rrr};
 
 fn puma3() -> (Chain, Vec<f64>) {
     let spec = ChainSpec {

@@ -5,20 +5,8 @@ use chainacc::urdf::{self, ChainSpec};
 use chainacc::yield_mc::{Distribution, MAX_SAMPLES, YieldOptions, YieldReport, yield_estimate};
 use chainacc::{Chain, Error, fk, jacobian, verify};
 
-const DA: [f64; 3] = [0.0075, 0.0075, 0.0125];
-
-fn path(rel: &str) -> String {
-    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn rrr() -> (Chain, Vec<f64>) {
-    let chain = urdf::load_chain(path("robots/rrr.urdf"), &Default::default()).unwrap();
-    let q = [15.123148f64, 36.939668, -78.679049]
-        .iter()
-        .map(|d| d.to_radians())
-        .collect();
-    (chain, q)
-}
+mod common;
+use common::{DA, path, rrr};
 
 fn ur5() -> (Chain, Vec<f64>) {
     let spec = ChainSpec {
