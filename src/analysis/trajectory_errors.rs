@@ -22,7 +22,8 @@ use crate::errors::rate_inverse::{Held, Level, RateTolerances, allowed_rates};
 use crate::tolerance::{Allowed, Method};
 use rayon::prelude::*;
 
-/// The velocity and acceleration errors at one sample (first order, base axes).
+/// The velocity and acceleration errors at one sample (first order, base axes): signed, worst
+/// case and RSS, each per axis.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SampleMotionErrors {
     /// `E_va e` of the velocity `[v; w]` (m/s, rad/s).
@@ -33,6 +34,11 @@ pub struct SampleMotionErrors {
     pub acceleration: Part,
     /// Its worst case.
     pub acceleration_worst_case: Part,
+    /// The RSS `sqrt(sum_j (E_ij e_j)^2)` of the velocity error, per axis (the parameter errors
+    /// taken as independent standard deviations; [`MotionTransfer::rss`]).
+    pub velocity_rss: Part,
+    /// The RSS of the acceleration error, per axis.
+    pub acceleration_rss: Part,
 }
 
 /// Adds the motion errors to every timed sample (samples without motion are left alone).
@@ -54,11 +60,14 @@ pub fn add_motion_errors(g: &GeometricSettings, samples: &mut [Sample]) -> Resul
             motion_transfer_into(&g.model, ws, &columns, &s.q, &m.qd, &m.qdd, e);
             let lin = e.apply(&g.set.values, &g.rates);
             let worst = e.worst_case(&g.set.values, &g.rates);
+            let rss = e.rss(&g.set.values, &g.rates);
             s.motion_errors = Some(SampleMotionErrors {
                 velocity: Part::of(&lin, 0),
                 velocity_worst_case: Part::of(&worst, 0),
                 acceleration: Part::of(&lin, 6),
                 acceleration_worst_case: Part::of(&worst, 6),
+                velocity_rss: Part::of(&rss, 0),
+                acceleration_rss: Part::of(&rss, 6),
             });
         },
     );

@@ -4,7 +4,7 @@
 //! Errors are shown in mm and in mrad (deg when the display angle is deg); the CSV is SI.
 
 use super::errors::{ErrorUnits, inverse_text, parameter_rows, pose_rows, share_rows};
-use super::plot::{Dash, Figure, Panel, Series, WIDTH, joint_color};
+use super::plot::{Dash, Figure, Panel, Series, WIDTH, joint_color, turning_markers};
 use super::tables::{Ctx, table};
 use crate::analysis::geometric::GeometricResult;
 use crate::analysis::{Analysis, PointAnalysis, TrajectoryAnalysis};
@@ -189,6 +189,21 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
         y2_label: None,
         y_from_zero: true,
         note: None,
+        // The turning values (eq. 58) of the worst-case bound, on its curve.
+        markers: t
+            .turning
+            .iter()
+            .filter(|r| r.name == ["worst |d|", "worst |delta|"][k])
+            .flat_map(|r| {
+                let f = if k == 0 { 1e3 } else { af };
+                turning_markers(
+                    r,
+                    joint_color(0),
+                    |i| a.display.length(t.samples[i].s),
+                    |v| v * f,
+                )
+            })
+            .collect(),
         series: curves
             .iter()
             .map(|(name, dash, color, pick)| Series {
@@ -279,6 +294,7 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             y_from_zero: true,
             note: None,
             series,
+            markers: Vec::new(),
         }
     };
     Some(Figure {

@@ -3,7 +3,7 @@
 //! csv`, `<trajectory>_torques.png/.svg`), and the turning values (the seed's eq. 41) in the
 //! terminal summary and the HTML report. Torques in N m (N for prismatic joints), SI in the CSV.
 
-use super::plot::{Dash, Figure, Panel, SHARED_COLOR, Series, WIDTH, joint_color};
+use super::plot::{Dash, Figure, Panel, SHARED_COLOR, Series, WIDTH, joint_color, turning_markers};
 use super::tables::table;
 use crate::analysis::Analysis;
 use crate::analysis::dynamic::{DynamicsAnalysis, StateTorques, TrajectoryTorques};
@@ -207,6 +207,13 @@ pub fn trajectory_figure(d: &DynamicsAnalysis, names: &[String], t: &TrajectoryT
                 y_from_zero: false,
                 note: None,
                 series,
+                // The turning values (eq. 58) of the nominal torque, on its curve.
+                markers: t
+                    .turning
+                    .iter()
+                    .filter(|r| r.name == format!("{n}.tau"))
+                    .flat_map(|r| turning_markers(r, joint_color(i), |k| t.t[k], |v| v))
+                    .collect(),
             }
         })
         .collect::<Vec<_>>();

@@ -2,8 +2,9 @@
 //! to right in rows centred under the panels), and the grid of panels between them
 //! ([`super::panel`]).
 
-use super::figure::{Dash, Figure, Series};
+use super::figure::{Dash, Figure, LegendEntry};
 use super::panel::draw_panel;
+use super::panel::draw_symbol;
 use super::style::{DrawOut, DrawResult, LEGEND_SIZE, LINE_WIDTH, Px, TITLE_SIZE, font, rgb};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -17,11 +18,13 @@ const SWATCH_GAP: i32 = 10;
 const ENTRY_GAP: i32 = 30;
 /// Height of a legend row (px).
 const ROW_HEIGHT: i32 = 32;
+/// The fill of a marker's legend symbol.
+const MARKER_GREY: [u8; 3] = [90, 90, 90];
 /// Height of the title strip (px).
 const TITLE_HEIGHT: i32 = 52;
 
 /// One row of the legend: its entries, each with its width (px, scaled).
-type LegendRow<'a> = Vec<(&'a Series, i32)>;
+type LegendRow<'a> = Vec<(LegendEntry<'a>, i32)>;
 
 fn legend_font(k: i32) -> TextStyle<'static> {
     font(LEGEND_SIZE, k).pos(Pos::new(HPos::Left, VPos::Center))
@@ -81,7 +84,7 @@ fn legend_rows<'f, DB: DrawingBackend>(
     let mut rows: Vec<LegendRow> = vec![Vec::new()];
     let mut x = 0;
     for s in fig.legend() {
-        let tw = root.estimate_text_size(&s.name, &legend_font)?.0 as i32;
+        let tw = root.estimate_text_size(s.text(), &legend_font)?.0 as i32;
         let ew = swatch + gap + tw;
         if x > 0 && x + ew > avail {
             rows.push(Vec::new());
@@ -110,13 +113,20 @@ fn draw_legend<DB: DrawingBackend>(
         let total = row.iter().map(|(_, ew)| ew).sum::<i32>() + col_gap * (row.len() as i32 - 1);
         let mut x = (w - total) / 2;
         let y = 6 * k + r as i32 * row_h + row_h / 2;
-        for (s, ew) in row {
-            let style = rgb(s.color).stroke_width(LINE_WIDTH * k as u32);
-            for (a, b) in dash_segments(s.dash, k, x, x + swatch) {
-                legend.draw(&PathElement::new(vec![(a, y), (b, y)], style))?;
+        for (entry, ew) in row {
+            match entry {
+                LegendEntry::Line(s) => {
+                    let style = rgb(s.color).stroke_width(LINE_WIDTH * k as u32);
+                    for (a, b) in dash_segments(s.dash, k, x, x + swatch) {
+                        legend.draw(&PathElement::new(vec![(a, y), (b, y)], style))?;
+                    }
+                }
+                LegendEntry::Marker(shape) => {
+                    draw_symbol(legend, (x + swatch / 2, y), *shape, MARKER_GREY, k)?;
+                }
             }
             legend.draw_text(
-                &s.name,
+                entry.text(),
                 &legend_font,
                 (x + swatch + gap, y + px.dy(LEGEND_SIZE)),
             )?;

@@ -1,6 +1,9 @@
 //! The data of a figure: a [`Figure`] is a grid of [`Panel`]s sharing one x axis, each a list of
-//! named [`Series`] drawn in a [`Dash`] style and a colour ([`joint_color`]); [`Rendered`] is
-//! what [`Figure::render`] makes of it. Nothing here draws.
+//! named [`Series`] drawn in a [`Dash`] style and a colour ([`joint_color`]) and of point
+//! [`Marker`]s (the turning values, eq. 58: a maximum as an upward triangle, a minimum as a
+//! downward one); [`Rendered`] is what [`Figure::render`] makes of it. Nothing here draws.
+
+use crate::analysis::turning::Turning;
 
 /// Line colours per joint (Okabe-Ito, readable by colour-blind readers), then repeated darker.
 const PALETTE: [[u8; 3]; 7] = [
@@ -63,6 +66,66 @@ pub struct Series {
     pub points: Vec<(f64, Option<f64>)>,
 }
 
+/// The symbol of a [`Marker`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MarkerShape {
+    /// A filled triangle pointing up: a maximum.
+    Max,
+    /// A filled triangle pointing down: a minimum.
+    Min,
+}
+
+impl MarkerShape {
+    /// The legend text that explains the symbol.
+    pub fn legend(self) -> &'static str {
+        match self {
+            MarkerShape::Max => "maximum (turning value, eq. 58)",
+            MarkerShape::Min => "minimum (turning value, eq. 58)",
+        }
+    }
+}
+
+/// A marked point of a panel, e.g. where a curve takes its largest value.
+///
+/// The marker is centred on `(x, y)` in the panel's axes (the same units as its series): the
+/// centre of the triangle's bounding box is that point. Every shape used in a figure gets one
+/// legend entry ([`MarkerShape::legend`]), after the series' entries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// x, in the figure's x units.
+    pub x: f64,
+    /// y, in the panel's y units (of the right axis when `right_axis`).
+    pub y: f64,
+    /// The symbol.
+    pub shape: MarkerShape,
+    /// The fill colour (RGB); the outline is black.
+    pub color: [u8; 3],
+    /// Against the panel's right y axis.
+    pub right_axis: bool,
+    /// A short text drawn beside the symbol (e.g. the quantity's name), if any.
+    pub label: Option<String>,
+}
+
+/// The two markers of a quantity's turning values (eq. 58), maximum then minimum, taken from the
+/// very [`Turning`] the CSV and the JSON report: at `x(sample)` (the figure's x value of the
+/// extreme's sample) and `y(value)` (the value in the panel's display unit).
+pub fn turning_markers(
+    r: &Turning,
+    color: [u8; 3],
+    x: impl Fn(usize) -> f64,
+    y: impl Fn(f64) -> f64,
+) -> [Marker; 2] {
+    let at = |e: &crate::analysis::turning::Extreme, shape| Marker {
+        x: x(e.sample),
+        y: y(e.value),
+        shape,
+        color,
+        right_axis: false,
+        label: None,
+    };
+    [at(&r.max, MarkerShape::Max), at(&r.min, MarkerShape::Min)]
+}
+
 /// One panel: a set of axes with its curves.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Panel {
@@ -79,6 +142,8 @@ pub struct Panel {
     pub note: Option<String>,
     /// The curves.
     pub series: Vec<Series>,
+    /// Marked points, drawn over the curves (non-finite ones are skipped).
+    pub markers: Vec<Marker>,
 }
 
 /// A figure: panels in a grid sharing the x axis, a title above and a legend below.
@@ -135,13 +200,46 @@ impl Figure {
         }
     }
 
-    /// The legend entries: one per distinct series name, in order of appearance.
-    pub(super) fn legend(&self) -> Vec<&Series> {
+    /// The legend entries: one per distinct series name, in order of appearance, then one per
+    /// marker shape used (maximum before minimum).
+    pub(super) fn legend(&self) -> Vec<LegendEntry<'_>> {
         let mut seen = std::collections::HashSet::new();
-        self.panels
+        let mut out: Vec<LegendEntry> = self
+            .panels
             .iter()
             .flat_map(|p| &p.series)
             .filter(|s| seen.insert(s.name.as_str()))
-            .collect()
+            .map(LegendEntry::Line)
+            .collect();
+        for shape in [MarkerShape::Max, MarkerShape::Min] {
+            let used = self
+                .panels
+                .iter()
+                .flat_map(|p| &p.markers)
+                .any(|m| m.shape == shape);
+            if used {
+                out.push(LegendEntry::Marker(shape));
+            }
+        }
+        out
+    }
+}
+
+/// One entry of a figure's legend: a series' line sample, or a marker symbol.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum LegendEntry<'a> {
+    /// A series (its name, colour and dash).
+    Line(&'a Series),
+    /// A marker shape (drawn in dark grey, with [`MarkerShape::legend`]).
+    Marker(MarkerShape),
+}
+
+impl LegendEntry<'_> {
+    /// The entry's text.
+    pub(super) fn text(&self) -> &str {
+        match self {
+            LegendEntry::Line(s) => &s.name,
+            LegendEntry::Marker(m) => m.legend(),
+        }
     }
 }

@@ -16,8 +16,8 @@
 //! and encoded with the `png` crate. Output is deterministic: the same analysis gives the same
 //! bytes.
 //!
-//! - `figure`: the data of a figure ([`Figure`], [`Panel`], [`Series`], [`Dash`], [`Rendered`])
-//!   and the joint colours.
+//! - `figure`: the data of a figure ([`Figure`], [`Panel`], [`Series`], [`Dash`], [`Marker`],
+//!   [`Rendered`]) and the joint colours.
 //! - `render`: [`Figure::render`], SVG and supersampled PNG.
 //! - `draw`, `panel`, `style`: drawing a figure, one panel, and the shared sizes and font.
 //! - `trajectory`: the figures of a trajectory.
@@ -35,7 +35,10 @@ mod render;
 mod style;
 mod trajectory;
 
-pub use figure::{Dash, Figure, Panel, Rendered, SHARED_COLOR, Series, joint_color};
+pub use figure::{
+    Dash, Figure, Marker, MarkerShape, Panel, Rendered, SHARED_COLOR, Series, joint_color,
+    turning_markers,
+};
 pub use heatmap::{HeatAxis, HeatMap, MAX_BINS};
 pub use motion::{MOTION_HEIGHT, motion_figure};
 pub use motion_errors::motion_error_figure;

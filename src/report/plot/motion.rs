@@ -90,6 +90,7 @@ pub fn motion_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure> {
                 y_from_zero: false,
                 note: None,
                 series,
+                markers: Vec::new(),
             }
         })
         .collect();

@@ -2,10 +2,12 @@
 //! ([`motion_error_figure`]): the first-order errors of the tool's velocity and acceleration (the
 //! seed's eq. 57) against time, a 2 x 2 grid like the motion figure, each panel with the x, y and
 //! z components of the error (solid) inside their worst-case bands `+-sum_j |E_ij| |e_j|`
-//! (dotted, same colour). The panel's note gives the turning values (eq. 58) of the largest band:
-//! its maximum and where it occurs.
+//! (dotted, same colour) and their RSS bands `+-sqrt(sum_j (E_ij e_j)^2)` (dashed, same colour).
+//! The turning values (eq. 58) of every component are marked on its curve (maximum: upward
+//! triangle, minimum: downward), from the trajectory's turning values (the `_turning.csv` and the
+//! JSON); the panel's note gives the maximum of the largest band and where it occurs.
 
-use super::figure::{Figure, Panel, Series, joint_color};
+use super::figure::{Figure, Panel, Series, joint_color, turning_markers};
 use super::motion::MOTION_HEIGHT;
 use super::trajectory::WIDTH;
 use crate::analysis::motion_errors::Part;
@@ -20,7 +22,10 @@ struct Quantity {
     /// The turning quantity of its band (a name of
     /// [`crate::analysis::trajectory_errors::QUANTITIES`]).
     band: &'static str,
-    get: fn(&SampleMotionErrors) -> (Part, Part),
+    /// The prefix of its components' turning quantities (`dv` for `dvx .. dvz`).
+    prefix: &'static str,
+    /// The signed error, its worst case and its RSS.
+    get: fn(&SampleMotionErrors) -> (Part, Part, Part),
     angular_part: bool,
 }
 
@@ -30,7 +35,8 @@ const QUANTITIES: [Quantity; 4] = [
         angular: false,
         order: 1,
         band: "worst |dv|",
-        get: |m| (m.velocity, m.velocity_worst_case),
+        prefix: "dv",
+        get: |m| (m.velocity, m.velocity_worst_case, m.velocity_rss),
         angular_part: false,
     },
     Quantity {
@@ -38,7 +44,8 @@ const QUANTITIES: [Quantity; 4] = [
         angular: true,
         order: 1,
         band: "worst |dw|",
-        get: |m| (m.velocity, m.velocity_worst_case),
+        prefix: "dw",
+        get: |m| (m.velocity, m.velocity_worst_case, m.velocity_rss),
         angular_part: true,
     },
     Quantity {
@@ -46,7 +53,14 @@ const QUANTITIES: [Quantity; 4] = [
         angular: false,
         order: 2,
         band: "worst |da|",
-        get: |m| (m.acceleration, m.acceleration_worst_case),
+        prefix: "da",
+        get: |m| {
+            (
+                m.acceleration,
+                m.acceleration_worst_case,
+                m.acceleration_rss,
+            )
+        },
         angular_part: false,
     },
     Quantity {
@@ -54,7 +68,14 @@ const QUANTITIES: [Quantity; 4] = [
         angular: true,
         order: 2,
         band: "worst |dalpha|",
-        get: |m| (m.acceleration, m.acceleration_worst_case),
+        prefix: "dalpha",
+        get: |m| {
+            (
+                m.acceleration,
+                m.acceleration_worst_case,
+                m.acceleration_rss,
+            )
+        },
         angular_part: true,
     },
 ];
@@ -62,6 +83,7 @@ const QUANTITIES: [Quantity; 4] = [
 /// The figure; `None` for a trajectory without motion errors (untimed, or no
 /// `geometric_errors:`).
 pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure> {
+    let time = |k: usize| t.samples[k].motion.as_ref().map_or(f64::NAN, |m| m.t);
     let points: Vec<(f64, &SampleMotionErrors)> = t
         .samples
         .iter()
@@ -84,6 +106,7 @@ pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figur
                 }
             };
             let mut series = Vec::new();
+            let mut markers = Vec::new();
             for i in 0..3 {
                 let axis = ["x", "y", "z"][i];
                 let curve = |f: &dyn Fn(&SampleMotionErrors) -> f64| -> Vec<(f64, Option<f64>)> {
@@ -105,6 +128,19 @@ pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figur
                         points: curve(&|m| sign * pick(&(qty.get)(m).1)[i]),
                     });
                 }
+                for sign in [1.0, -1.0] {
+                    series.push(Series {
+                        name: format!("{axis} RSS band"),
+                        color: joint_color(i),
+                        dash: super::Dash::Dashed,
+                        right_axis: false,
+                        points: curve(&|m| sign * pick(&(qty.get)(m).2)[i]),
+                    });
+                }
+                let name = format!("{}{axis}", qty.prefix);
+                if let Some(r) = t.turning.iter().find(|r| r.name == name) {
+                    markers.extend(turning_markers(r, joint_color(i), time, show));
+                }
             }
             let note = t.turning.iter().find(|r| r.name == qty.band).and_then(|r| {
                 Some(format!(
@@ -120,12 +156,13 @@ pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figur
                 y_from_zero: false,
                 note,
                 series,
+                markers,
             }
         })
         .collect();
     Some(Figure {
         title: format!(
-            "{}: velocity and acceleration errors, worst-case bands",
+            "{}: velocity and acceleration errors, worst-case and RSS bands",
             t.name
         ),
         x_label: "t [s]".into(),

@@ -1,8 +1,8 @@
 //! Drawing one [`Panel`] in its cell of the grid: the y range of each side, room for the tick
 //! and axis labels, the mesh and the axes (a second y axis on the right when some series use it),
-//! the curves with their gaps, and the note in the top left corner.
+//! the curves with their gaps, the markers over them, and the note in the top left corner.
 
-use super::figure::{Panel, Series};
+use super::figure::{Marker, MarkerShape, Panel, Series};
 use super::style::{
     CAPTION_SIZE, DESC_SIZE, DrawOut, DrawResult, LABEL_SIZE, LINE_WIDTH, NOTE_SIZE, Px, font, rgb,
 };
@@ -120,6 +120,9 @@ pub(super) fn draw_panel<DB: DrawingBackend>(
     draw_axes(&mut chart, panel, &layout, &axes, x_label, px)?;
     for s in &panel.series {
         draw_series(&mut chart, s, px.k)?;
+    }
+    for m in &panel.markers {
+        draw_marker(cell, &chart, m, px.k)?;
     }
     if let Some(note) = &panel.note {
         draw_note(&chart, note, px.k)?;
@@ -288,6 +291,59 @@ fn draw_series<DB: DrawingBackend>(chart: &mut Chart<DB>, s: &Series, k: i32) ->
                 chart.draw_secondary_series(DashedLineSeries::new(run, on * k, off * k, style))?;
             }
         }
+    }
+    Ok(())
+}
+
+/// Half the size of a marker's symbol (px, before scaling).
+const MARKER_HALF: i32 = 7;
+
+/// Draws a marker symbol centred on `at` (px in `area`): the triangle of `shape` filled with
+/// `color` and outlined in black. Its bounding box is centred on `at`: `Max` points up (its apex
+/// [`MARKER_HALF`] px above `at`), `Min` down.
+pub(super) fn draw_symbol<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    at: (i32, i32),
+    shape: MarkerShape,
+    color: [u8; 3],
+    k: i32,
+) -> DrawResult<DB> {
+    let (x, y, r) = (at.0, at.1, MARKER_HALF * k);
+    let s = match shape {
+        MarkerShape::Max => 1,
+        MarkerShape::Min => -1,
+    };
+    let mut pts = vec![(x, y - s * r), (x + r, y + s * r), (x - r, y + s * r)];
+    area.draw(&Polygon::new(pts.clone(), rgb(color).filled()))?;
+    pts.push(pts[0]);
+    area.draw(&PathElement::new(pts, BLACK.stroke_width(k as u32)))?;
+    Ok(())
+}
+
+/// One marker against its side's axis: the symbol and its label, drawn on the whole `cell` so
+/// that a marker at the edge of the plotting area is not cut in half.
+fn draw_marker<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    chart: &Chart<DB>,
+    m: &Marker,
+    k: i32,
+) -> DrawResult<DB> {
+    if !(m.x.is_finite() && m.y.is_finite()) {
+        return Ok(());
+    }
+    let at = if m.right_axis {
+        chart.borrow_secondary().backend_coord(&(m.x, m.y))
+    } else {
+        chart.backend_coord(&(m.x, m.y))
+    };
+    let area = cell;
+    let (ox, oy) = area.get_base_pixel();
+    let (x, y) = (at.0 - ox, at.1 - oy);
+    draw_symbol(area, (x, y), m.shape, m.color, k)?;
+    if let Some(label) = &m.label {
+        let style = font(NOTE_SIZE, k).color(&RGBColor(70, 70, 70));
+        let r = MARKER_HALF * k;
+        area.draw_text(label, &style, (x + r + 3 * k, y - r))?;
     }
     Ok(())
 }

@@ -183,6 +183,7 @@ pub fn joints_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Figure {
             y_from_zero: false,
             note: None,
             series,
+            markers: Vec::new(),
         }],
     }
 }
@@ -303,6 +304,7 @@ impl TolerancePanel<'_> {
             y_from_zero: true,
             note: (!note.is_empty()).then(|| note.join("\n")),
             series: lines.series,
+            markers: Vec::new(),
         }
     }
 
