@@ -26,8 +26,20 @@ fn analyze(dir: &Path) -> PathBuf {
 /// and the texts their legends must hold: the joints, or the axes of the motion figures.
 fn figures() -> Vec<(String, u32, u32, &'static [&'static str])> {
     const MOTION: [&str; 4] = ["x", "y", "z", "magnitude"];
-    const MOTION_ERRORS: [&str; 4] = ["x", "y", "z", "worst-case band"];
-    const TORQUES: [&str; 2] = ["nominal torque", "worst case"];
+    const MOTION_ERRORS: [&str; 7] = [
+        "x",
+        "y",
+        "z",
+        "worst-case band",
+        "RSS band",
+        "maximum (turning value, eq. 58)",
+        "minimum (turning value, eq. 58)",
+    ];
+    const TORQUES: [&str; 3] = [
+        "nominal torque",
+        "worst case",
+        "maximum (turning value, eq. 58)",
+    ];
     let torques = chainacc::report::torques::figure_height(JOINTS.len());
     TRAJECTORIES
         .iter()
@@ -230,6 +242,265 @@ fn analyze_writes_the_geometric_error_figures() {
     let csv = std::fs::read_to_string(out.join("AB_geometric.csv")).unwrap();
     assert!(csv.starts_with("u,s_m,linear_dx_m,"));
     assert_eq!(csv.lines().count(), 52);
+}
+
+/// A filled polygon (a marker symbol) or a polyline (a curve, or a piece of one) of an SVG, in
+/// document order: its colour (`fill` or `stroke`) and its points (px).
+enum Shape {
+    Polygon(String, Vec<(f64, f64)>),
+    Polyline(String, Vec<(f64, f64)>),
+}
+
+fn shapes(svg: &str) -> Vec<Shape> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    let points = |n: &roxmltree::Node| -> Vec<(f64, f64)> {
+        n.attribute("points")
+            .unwrap_or("")
+            .split_whitespace()
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect()
+    };
+    doc.descendants()
+        .filter_map(|n| match n.tag_name().name() {
+            "polygon" => Some(Shape::Polygon(n.attribute("fill")?.to_string(), points(&n))),
+            "polyline" => Some(Shape::Polyline(
+                n.attribute("stroke")?.to_string(),
+                points(&n),
+            )),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The fill of the legend's marker symbols.
+const LEGEND_GREY: &str = "#5A5A5A";
+
+/// One marker drawn: its centre (the middle of its bounding box, px), colour, and whether it
+/// points up (a maximum).
+struct Drawn {
+    centre: (f64, f64),
+    color: String,
+    up: bool,
+}
+
+/// Checks the markers of `svg` against `expected` (in drawing order: whether a maximum, and the
+/// sample) and returns them: as many as expected, each of its shape, centred on vertex `sample`
+/// of the nearest curve drawn before it in its colour with `samples` vertices (the solid
+/// series of its panel).
+fn check_markers(what: &str, svg: &str, expected: &[(bool, usize)], samples: usize) -> Vec<Drawn> {
+    let shapes = shapes(svg);
+    let mut out = Vec::new();
+    for (i, s) in shapes.iter().enumerate() {
+        let Shape::Polygon(fill, pts) = s else {
+            continue;
+        };
+        if fill == LEGEND_GREY {
+            continue;
+        }
+        assert_eq!(pts.len(), 3, "{what}: a marker is a triangle");
+        let (lo, hi) = pts.iter().fold(
+            (
+                (f64::INFINITY, f64::INFINITY),
+                (f64::NEG_INFINITY, f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| {
+                (
+                    (lo.0.min(p.0), lo.1.min(p.1)),
+                    (hi.0.max(p.0), hi.1.max(p.1)),
+                )
+            },
+        );
+        let centre = (0.5 * (lo.0 + hi.0), 0.5 * (lo.1 + hi.1));
+        // Up: one vertex at the top (the smallest SVG y), two at the bottom.
+        let up = pts.iter().filter(|p| p.1 == lo.1).count() == 1;
+        let k = out.len();
+        assert!(
+            k < expected.len(),
+            "{what}: more markers than turning values"
+        );
+        let (max, sample) = expected[k];
+        assert_eq!(up, max, "{what}: marker {k} points the wrong way");
+        let curve = shapes[..i]
+            .iter()
+            .rev()
+            .find_map(|s| match s {
+                Shape::Polyline(c, p) if c == fill && p.len() == samples => Some(p),
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("{what}: no curve of colour {fill} before marker {k}"));
+        let v = curve[sample];
+        assert!(
+            (v.0 - centre.0).abs() <= 1.0 && (v.1 - centre.1).abs() <= 1.0,
+            "{what}: marker {k} at {centre:?}, its sample {sample} on the curve at {v:?}"
+        );
+        out.push(Drawn {
+            centre,
+            color: fill.clone(),
+            up,
+        });
+    }
+    assert_eq!(
+        out.len(),
+        expected.len(),
+        "{what}: markers vs turning values"
+    );
+    out
+}
+
+/// Least-squares `px = a + b v` over `(v, px)`; returns `b` and the largest residual (px).
+fn affine(points: &[(f64, f64)]) -> (f64, f64) {
+    let n = points.len() as f64;
+    let (mv, mp) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
+    let (sxy, sxx) = points.iter().fold((0.0, 0.0), |(a, b), p| {
+        (a + (p.0 - mv) * (p.1 - mp), b + (p.0 - mv).powi(2))
+    });
+    let b = sxy / sxx;
+    let worst = points
+        .iter()
+        .map(|p| (mp + b * (p.0 - mv) - p.1).abs())
+        .fold(0.0, f64::max);
+    (b, worst)
+}
+
+/// The PNG's pixel at `(x, y)` (px).
+fn pixel(png: &[u8], w: usize, x: f64, y: f64) -> [u8; 3] {
+    let i = (y.round() as usize * w + x.round() as usize) * 3;
+    [png[i], png[i + 1], png[i + 2]]
+}
+
+fn decode(path: &Path) -> (Vec<u8>, usize) {
+    let file = std::fs::File::open(path).unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    (buf, info.width as usize)
+}
+
+fn hex(c: [u8; 3]) -> String {
+    format!("#{:02X}{:02X}{:02X}", c[0], c[1], c[2])
+}
+
+/// Issue 11, item 4: the turning values (eq. 58) of every plotted error component are marked on
+/// the figures, one source with the JSON (and so the `_turning.csv`): on the motion-error figure
+/// a maximum and a minimum of `dvx .. dalphaz`, each at its sample's vertex of its curve, in
+/// one affine axis mapping per panel (time to px, value to px, fitted over the panel's markers);
+/// the worst-case pose bounds on the pose-error figure; the nominal torques on the torque
+/// figure. The PNG has the marker's colour at every SVG marker's centre.
+#[test]
+fn turning_values_are_marked_where_they_occur() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = analyze(dir.path());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let a = &summary["analysis"];
+    let extremes = |list: &serde_json::Value, name: &str| -> Option<[(bool, usize, f64, f64); 2]> {
+        let r = list.as_array()?.iter().find(|r| r["name"] == name)?;
+        let e = |w: &str, max: bool| {
+            (
+                max,
+                r[w]["sample"].as_u64().unwrap() as usize,
+                r[w]["t"].as_f64().unwrap_or(f64::NAN),
+                r[w]["value"].as_f64().unwrap(),
+            )
+        };
+        Some([e("max", true), e("min", false)])
+    };
+    for (ti, t) in a["trajectories"].as_array().unwrap().iter().enumerate() {
+        let name = t["name"].as_str().unwrap();
+        let samples = t["samples"].as_array().unwrap().len();
+        let turning = &t["turning"];
+        // The motion-error figure: per panel, per axis, max then min.
+        let mut expected = Vec::new();
+        let mut panels = Vec::new();
+        for prefix in ["dv", "dw", "da", "dalpha"] {
+            let mut panel = Vec::new();
+            for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+                let Some(e) = extremes(turning, &format!("{prefix}{axis}")) else {
+                    continue;
+                };
+                for x in e {
+                    expected.push((x.0, x.1));
+                    panel.push((i, x.2, x.3));
+                }
+            }
+            panels.push(panel);
+        }
+        assert_eq!(
+            expected.len(),
+            24,
+            "{name}: 12 components with turning values"
+        );
+        let stem = format!("{name}_motion_errors");
+        let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
+        let drawn = check_markers(&stem, &svg, &expected, samples);
+        let mut k = 0;
+        for panel in &panels {
+            let mut xs = Vec::new();
+            let mut ys = Vec::new();
+            for &(axis, time, value) in panel {
+                let d = &drawn[k];
+                assert_eq!(d.color, hex(chainacc::report::plot::joint_color(axis)));
+                xs.push((time, d.centre.0));
+                ys.push((value, d.centre.1));
+                k += 1;
+            }
+            let (bx, rx) = affine(&xs);
+            let (by, ry) = affine(&ys);
+            assert!(
+                bx > 0.0 && rx <= 1.0,
+                "{stem}: time to px: slope {bx}, off by {rx} px"
+            );
+            assert!(
+                by < 0.0 && ry <= 1.0,
+                "{stem}: value to px: slope {by}, off by {ry} px"
+            );
+        }
+        let (png, w) = decode(&out.join(format!("{stem}.png")));
+        for d in &drawn {
+            let p = pixel(&png, w, d.centre.0, d.centre.1);
+            // Another marker may cover it (several extremes at one sample, e.g. zero at t = 0).
+            assert!(
+                drawn.iter().any(|o| {
+                    let near = (o.centre.0 - d.centre.0).hypot(o.centre.1 - d.centre.1) <= 14.0;
+                    near && hex(p) == o.color
+                }),
+                "{stem}: PNG pixel {p:?} at {:?} is no marker's colour ({}, up {})",
+                d.centre,
+                d.color,
+                d.up
+            );
+        }
+
+        // The pose-error figure: the worst-case bounds |d| and |delta|, on their curve.
+        let expected: Vec<(bool, usize)> = ["worst |d|", "worst |delta|"]
+            .iter()
+            .flat_map(|q| extremes(turning, q).unwrap())
+            .map(|x| (x.0, x.1))
+            .collect();
+        let stem = format!("{name}_pose_error");
+        let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
+        check_markers(&stem, &svg, &expected, samples);
+
+        // The torque figure: the nominal torque of every joint.
+        let d = &a["dynamics"]["trajectories"][ti];
+        assert_eq!(d["name"], name);
+        let expected: Vec<(bool, usize)> = JOINTS
+            .iter()
+            .flat_map(|j| extremes(&d["turning"], &format!("{j}.tau")).unwrap())
+            .map(|x| (x.0, x.1))
+            .collect();
+        let stem = format!("{name}_torques");
+        let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
+        let states = d["t"].as_array().unwrap().len();
+        check_markers(&stem, &svg, &expected, states);
+    }
 }
 
 /// Renders report.html with headless Chromium when it is installed (it is not on CI): the page

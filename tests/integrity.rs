@@ -37,8 +37,10 @@ const KILL_BUDGET: Duration = Duration::from_secs(8);
 /// With timing and `geometric_errors:`, one more per trajectory: its turning values
 /// (`<name>_turning.csv`, issue 11), and two: its motion-error figure (PNG and SVG); and with
 /// `dynamics:` 3 per timed trajectory (the torques CSV and figure, issue 12); with
-/// `geometric_errors.allowed_velocity`, one per timed trajectory (`<name>_rates.csv`).
-const FILES: usize = 18 + 3 * 2 + 2 + 3 * 3 + 3 + 3 * 2 + 3 * 3 + 3;
+/// `geometric_errors.allowed_velocity`, one per timed trajectory (`<name>_rates.csv`); and one
+/// per timed trajectory with `geometric_errors:`, its per-sample velocity and acceleration
+/// errors (`<name>_motion_errors.csv`: linear, worst case and RSS).
+const FILES: usize = 18 + 3 * 2 + 2 + 3 * 3 + 3 + 3 * 2 + 3 * 3 + 3 + 3;
 
 fn config_text(samples: usize, certify: bool, previous: bool) -> String {
     let text = std::fs::read_to_string(repo("configs/rrr.yaml")).expect("configs/rrr.yaml");

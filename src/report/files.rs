@@ -315,6 +315,12 @@ pub fn output_files(
             ));
         }
     }
+    // The per-sample velocity and acceleration errors (eq. 57): linear, worst case and RSS.
+    for t in &a.trajectories {
+        if let Some(csv) = super::motion_errors::trajectory_csv(t)? {
+            files.push((format!("{}_motion_errors.csv", t.name), csv));
+        }
+    }
     // The allowed joint-rate errors (inverse at velocity level) of timed trajectories.
     for t in &a.trajectories {
         if !t.rate_minima.is_empty() {

@@ -1,5 +1,6 @@
-//! The velocity and acceleration errors of `chainacc errors --vel` (text and JSON): formats
-//! [`MotionErrors`] only.
+//! The velocity and acceleration errors of `chainacc errors --vel` (text and JSON), and the
+//! per-sample ones of a timed trajectory (`<name>_motion_errors.csv`, [`trajectory_csv`]):
+//! formats [`MotionErrors`] and [`crate::analysis::trajectory_errors::SampleMotionErrors`] only.
 
 use super::errors::ErrorUnits;
 use super::tables::table;
@@ -132,4 +133,57 @@ pub fn extend_json(v: &mut Value, m: &MotionErrors) {
         "motion_conventions".into(),
         json!("SI (m/s, rad/s, m/s^2, rad/s^2), base axes; velocity [v; w] of the tool point and frame, acceleration [a; alpha] with a = d2p/dt2 of the tool point; error = actual - nominal; motion_transfer rows v_x, v_y, v_z, w_x, w_y, w_z, a_x, a_y, a_z, alpha_x, alpha_y, alpha_z"),
     );
+}
+
+/// `<name>_motion_errors.csv` of a timed trajectory with geometric errors (SI, base axes): per
+/// timed sample `sample, u, t_s`, then for the velocity error `dvx .. dwz` and the acceleration
+/// error `dax .. dalphaz` three groups each: `linear_` (first order, signed, `E_va e`),
+/// `worstcase_` (`sum_j |E_ij| |e_j|`) and `rss_` (`sqrt(sum_j (E_ij e_j)^2)`), named
+/// `<group>_<component>_<unit>`. `None` when no sample has motion errors.
+///
+/// # Errors
+/// [`crate::Error::InvalidInput`] when the CSV cannot be written (not expected).
+pub fn trajectory_csv(
+    t: &crate::analysis::TrajectoryAnalysis,
+) -> crate::error::Result<Option<Vec<u8>>> {
+    use crate::analysis::trajectory_errors::SampleMotionErrors;
+    if t.samples.iter().all(|s| s.motion_errors.is_none()) {
+        return Ok(None);
+    }
+    type Pick = fn(&SampleMotionErrors) -> &Part;
+    let groups: [(&str, &str, [&str; 2], Pick); 6] = [
+        ("linear", "dv", ["m/s", "rad/s"], |m| &m.velocity),
+        ("worstcase", "dv", ["m/s", "rad/s"], |m| {
+            &m.velocity_worst_case
+        }),
+        ("rss", "dv", ["m/s", "rad/s"], |m| &m.velocity_rss),
+        ("linear", "da", ["m/s^2", "rad/s^2"], |m| &m.acceleration),
+        ("worstcase", "da", ["m/s^2", "rad/s^2"], |m| {
+            &m.acceleration_worst_case
+        }),
+        ("rss", "da", ["m/s^2", "rad/s^2"], |m| &m.acceleration_rss),
+    ];
+    let err = |e: csv::Error| crate::Error::InvalidInput(format!("CSV: {e}"));
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut h = vec!["sample".to_string(), "u".into(), "t_s".into()];
+    for (group, level, [lu, au], _) in &groups {
+        let angular = if *level == "dv" { "dw" } else { "dalpha" };
+        h.extend(["x", "y", "z"].map(|a| format!("{group}_{level}{a}_{lu}")));
+        h.extend(["x", "y", "z"].map(|a| format!("{group}_{angular}{a}_{au}")));
+    }
+    w.write_record(&h).map_err(err)?;
+    for (k, s) in t.samples.iter().enumerate() {
+        let (Some(m), Some(e)) = (&s.motion, &s.motion_errors) else {
+            continue;
+        };
+        let mut r = vec![k.to_string(), format!("{}", s.u), format!("{}", m.t)];
+        for (_, _, _, pick) in &groups {
+            let p = pick(e);
+            r.extend(p.linear.iter().chain(&p.angular).map(|v| format!("{v:e}")));
+        }
+        w.write_record(&r).map_err(err)?;
+    }
+    w.into_inner()
+        .map(Some)
+        .map_err(|e| crate::Error::InvalidInput(format!("CSV: {e}")))
 }

@@ -114,7 +114,84 @@ pub(super) fn encode_png(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::plot::{Dash, Panel, Series};
+    use crate::report::plot::{Dash, Marker, MarkerShape, Panel, Series};
+
+    /// The PNG and the SVG draw a marker at one place: every pixel of the marker's colour in the
+    /// PNG lies within the triangle's reach of the SVG polygon's centre, and they are many.
+    #[test]
+    fn png_and_svg_draw_the_marker_at_one_place() {
+        let red = [230, 0, 0];
+        let f = Figure {
+            title: "marker".into(),
+            x_label: "t [s]".into(),
+            width: 400,
+            height: 300,
+            columns: 1,
+            panels: vec![Panel {
+                y_label: "v [m/s]".into(),
+                series: vec![Series {
+                    name: "line".into(),
+                    color: [120, 120, 120],
+                    dash: Dash::Solid,
+                    right_axis: false,
+                    points: vec![(0.0, Some(0.0)), (1.0, Some(1.0))],
+                }],
+                markers: vec![Marker {
+                    x: 0.25,
+                    y: 0.25,
+                    shape: MarkerShape::Min,
+                    color: red,
+                    right_axis: false,
+                    label: Some("min".into()),
+                }],
+                ..Default::default()
+            }],
+        };
+        let r = f.render().unwrap();
+        let poly = r
+            .svg
+            .lines()
+            .find(|l| l.contains("<polygon") && l.contains("fill=\"#E60000\""))
+            .expect("the marker's polygon");
+        let pts: Vec<(f64, f64)> = poly
+            .split("points=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect();
+        assert_eq!(pts.len(), 3);
+        let cx = pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min) / 2.0
+            + pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max) / 2.0;
+        let cy = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min) / 2.0
+            + pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max) / 2.0;
+        // Min points down: two vertices at the top.
+        let top = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        assert_eq!(pts.iter().filter(|p| p.1 == top).count(), 2);
+        let mut dec = png::Decoder::new(std::io::Cursor::new(&r.png))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; dec.output_buffer_size().unwrap()];
+        dec.next_frame(&mut buf).unwrap();
+        let mut n = 0;
+        for (i, p) in buf.chunks_exact(3).enumerate() {
+            if p == red {
+                let (x, y) = ((i % 400) as f64, (i / 400) as f64);
+                assert!(
+                    (x - cx).hypot(y - cy) <= 10.0,
+                    "red at ({x}, {y}), marker at ({cx}, {cy})"
+                );
+                n += 1;
+            }
+        }
+        assert!(n >= 40, "only {n} marker pixels in the PNG");
+    }
 
     #[test]
     fn downsample_averages_blocks() {
