@@ -105,9 +105,10 @@ pub(super) fn trajectory_section(
     {
         out.push_str(
             "<h3>Velocity and acceleration errors along the path (eq. 57)</h3>\n<p>First-order \
-             errors of the tool's velocity and acceleration with their worst-case bands; the \
-             turning values (eq. 58) of every error are in the summary and the trajectory's \
-             _turning.csv.</p>\n",
+             errors of the tool's velocity and acceleration with their worst-case (dotted) and \
+             RSS (dashed) bands; the turning values (eq. 58) of every component are marked \
+             (maximum: upward triangle, minimum: downward) and listed in the summary and the \
+             trajectory's _turning.csv; every sample is in its _motion_errors.csv.</p>\n",
         );
         inline_svg(&r, out);
     }

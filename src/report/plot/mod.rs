@@ -23,7 +23,7 @@
 //! - `trajectory`: the figures of a trajectory.
 //! - `heatmap`: [`HeatMap`], values over a grid (maps of allowed errors).
 //! - `motion`: the tool's velocity and acceleration along a timed trajectory.
-//! - `motion_errors`: their errors (eq. 57) with worst-case bands and turning values.
+//! - `motion_errors`: their errors (eq. 57) with worst-case and RSS bands, turning values marked.
 
 mod draw;
 mod figure;
