@@ -156,8 +156,8 @@ enum Command {
         quiet: bool,
     },
     /// Allowed joint errors over a grid or a random sample of joint space, or over a box of
-    /// tool-point targets: map.csv, map.json (statistics) and a heat map; --shard K/N computes one
-    /// of N disjoint parts.
+    /// tool-point targets: map.csv, map.json (statistics), map.html and a heat map; --shard K/N
+    /// computes one of N disjoint parts.
     Map {
         #[command(flatten)]
         chain: ChainArgs,

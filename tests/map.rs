@@ -1,6 +1,7 @@
 //! `chainacc map` and `chainacc merge` through the real binary: the cells equal the library's
-//! tolerances and `chainacc tolerance --joints`; shards merged equal the whole map byte for byte;
-//! bad specs and bad merges fail with one line.
+//! tolerances and `chainacc tolerance --joints`; shards merged equal the whole map byte for byte
+//! (CSV, JSON, HTML page and heat map); bad specs and bad merges fail with one line. The page
+//! itself is checked in `tests/map_html.rs`.
 
 mod common;
 
@@ -92,9 +93,16 @@ fn a_joint_grid_equals_the_library_cell_by_cell() {
     assert_eq!(body.len(), 63);
     // The first axis varies fastest.
     approx::assert_relative_eq!(num(&body[1][2]), (-60f64).to_radians(), epsilon = 1e-15);
-    for f in ["map.json", "map.png", "map.svg"] {
-        assert!(out.join(f).is_file(), "{f} missing");
-    }
+    let mut files: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(
+        files,
+        ["map.csv", "map.html", "map.json", "map.png", "map.svg"],
+        "the files of a whole two-dimensional map"
+    );
     // One cell against `chainacc tolerance --joints` itself.
     let r = &body[10];
     let joints = format!("{},{},{}", r[1], r[2], r[3]);
@@ -181,7 +189,7 @@ fn a_cartesian_plane_reaches_its_targets_and_equals_the_library() {
 }
 
 fn same_files(a: &Path, b: &Path) {
-    for f in ["map.csv", "map.json", "map.png", "map.svg"] {
+    for f in ["map.csv", "map.json", "map.html", "map.png", "map.svg"] {
         let (x, y) = (std::fs::read(a.join(f)), std::fs::read(b.join(f)));
         match (x, y) {
             (Ok(x), Ok(y)) => assert!(x == y, "{f} differs"),
@@ -319,7 +327,7 @@ fn bad_merges_fail_with_one_line() {
     merge(&[&p1, &p2, &p2, &p3], "overlaps");
     merge(&[&p1, &p2, &other], "different maps");
     merge(&[&p1, &d.path().join("nothing")], "map.json");
-    assert!(!out.join("map.csv").exists());
+    assert!(!out.join("map.csv").exists() && !out.join("map.html").exists());
     run_ok(
         chainacc()
             .arg("merge")

@@ -51,7 +51,8 @@ pub(crate) struct MapArgs {
     /// `chainacc merge`.
     #[arg(long, value_name = "K/N")]
     pub(crate) shard: Option<String>,
-    /// Output folder: map.csv, map.json and, for a two-dimensional grid, map.png and map.svg.
+    /// Output folder: map.csv, map.json, map.html and, for a two-dimensional grid, map.png and
+    /// map.svg.
     #[arg(long, default_value = "chainacc-map")]
     pub(crate) out: PathBuf,
     /// No progress bar.

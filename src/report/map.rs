@@ -1,6 +1,7 @@
 //! The files of a map: `map.csv` (one row per cell, SI units, streamed), `map.json` (what was
-//! mapped, the shard and the statistics) and for a whole two-dimensional grid (not a shard) the heat map
-//! `map.png` / `map.svg` of the smallest allowed joint error; and the merge of shards.
+//! mapped, the shard and the statistics), `map.html` (the same, readable, with the heat map
+//! inline: [`crate::report::html::map_html`]) and for a whole two-dimensional grid (not a shard)
+//! the heat map `map.png` / `map.svg` of the smallest allowed joint error; and the merge of shards.
 //!
 //! Numbers in the CSV are written in Rust's shortest round-trip form, so reading them back gives
 //! the same values: merging shards gives the same statistics and the same bytes as computing the
@@ -340,7 +341,7 @@ fn io_err(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
     }
 }
 
-/// Writes `map.json` (and the heat map) from the collected cells, then puts the staged CSV in
+/// Writes `map.json`, `map.html` (and the heat map) from the collected cells, then puts the staged CSV in
 /// place: no file is ever partial, and on an error none of the new files is left.
 fn finish(
     dir: &Path,
@@ -366,12 +367,18 @@ fn finish(
     })];
     // Only the whole map gets a heat map: a shard's cells are a strip of it.
     let whole = first == 0 && end == record.map.cells;
-    if let Some(hm) = col
+    let heat = match col
         .plane
         .filter(|_| whole)
         .and_then(|v| heat_map(&record.map, v))
     {
-        let r = hm.render()?;
+        Some(hm) => Some(hm.render()?),
+        None => None,
+    };
+    // The page depends only on the record and the heat map: a merge writes the same bytes.
+    let html = crate::report::html::map_html(&record, heat.as_ref());
+    files.push(("map.html".into(), html.into_bytes()));
+    if let Some(r) = heat {
         files.push(("map.png".into(), r.png));
         files.push(("map.svg".into(), r.svg.into_bytes()));
     }
@@ -381,7 +388,7 @@ fn finish(
 }
 
 /// Computes shard `shard` of `spec` into `dir`: `map.csv` streamed block by block, `map.json`,
-/// and the heat map for a two-dimensional grid. `progress` is told the cells done so far.
+/// `map.html`, and the heat map for a two-dimensional grid. `progress` is told the cells done so far.
 ///
 /// # Errors
 /// Those of [`map::compute`], and [`Error::Io`] naming the file that could not be written.

@@ -11,8 +11,10 @@
 //! - `point`: the section of a point (branches, allowed errors, corner tables, allocations,
 //!   yields).
 //! - `trajectory`: the section of a trajectory (figures, sampled table, extremes).
+//! - `map`: the page of `chainacc map` ([`map_html`]), on the same skeleton and style.
 //! - here: the page itself, the chain, and the every-branch tables both sections share.
 
+mod map;
 mod markup;
 mod point;
 mod trajectory;
@@ -24,6 +26,7 @@ use crate::tolerance::Method;
 use markup::{Cell, num, table, txt};
 use std::fmt::Write as _;
 
+pub use map::map_html;
 pub use markup::escape;
 pub(crate) use markup::rows_table;
 pub(crate) use trajectory::inline_svg;
@@ -76,14 +79,7 @@ pub fn report_html(
 ) -> String {
     let c = ctx(a);
     let mut out = String::new();
-    let title = format!("chainacc report: {config_name}");
-    let _ = write!(
-        out,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n\
-         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
-         <title>{t}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{t}</h1>\n",
-        t = escape(&title)
-    );
+    page_start(&format!("chainacc report: {config_name}"), &mut out);
     let _ = writeln!(
         out,
         "<p class=\"note\">chainacc {} &#8212; the inverse problem of error theory of \
@@ -110,8 +106,25 @@ pub fn report_html(
         escape(config_name),
         escape(config_text)
     );
-    out.push_str("</body>\n</html>\n");
+    page_end(&mut out);
     out
+}
+
+/// The start of a self-contained page (doctype, head with the shared style, `<h1>` of `title`):
+/// the skeleton of every HTML file chainacc writes. Close it with [`page_end`].
+pub(crate) fn page_start(title: &str, out: &mut String) {
+    let _ = write!(
+        out,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
+         <title>{t}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{t}</h1>\n",
+        t = escape(title)
+    );
+}
+
+/// The end of a page begun with [`page_start`].
+pub(crate) fn page_end(out: &mut String) {
+    out.push_str("</body>\n</html>\n");
 }
 
 fn contents(a: &Analysis, out: &mut String) {
