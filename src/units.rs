@@ -26,6 +26,10 @@ pub enum Dimension {
     Acceleration,
     /// An angular acceleration (SI unit rad/s^2).
     AngularAcceleration,
+    /// A torque (SI unit N m).
+    Torque,
+    /// A force (SI unit N).
+    Force,
 }
 
 impl Dimension {
@@ -56,6 +60,16 @@ impl Dimension {
         }
     }
 
+    /// The dimension of a joint's effort (torque or force) of this kind: N m for a rotational
+    /// joint, N for a prismatic one.
+    pub fn of_joint_effort(kind: JointKind) -> Self {
+        if kind.is_rotational() {
+            Dimension::Torque
+        } else {
+            Dimension::Force
+        }
+    }
+
     fn name(self) -> &'static str {
         match self {
             Dimension::Length => "a length",
@@ -65,14 +79,17 @@ impl Dimension {
             Dimension::AngularSpeed => "an angular speed (rad/s)",
             Dimension::Acceleration => "an acceleration (m/s^2)",
             Dimension::AngularAcceleration => "an angular acceleration (rad/s^2)",
+            Dimension::Torque => "a torque (N m)",
+            Dimension::Force => "a force (N)",
         }
     }
 }
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-/// The units a quantity may carry: name, dimension and factor to SI.
-const UNITS: [(&str, Dimension, f64); 17] = [
+/// The units a quantity may carry: name, dimension and factor to SI. A torque is written `N m`,
+/// `N*m` or `Nm` (`mN m` for millinewton metres), a force `N` or `mN`.
+const UNITS: [(&str, Dimension, f64); 23] = [
     ("m", Dimension::Length, 1.0),
     ("cm", Dimension::Length, 1e-2),
     ("mm", Dimension::Length, 1e-3),
@@ -90,6 +107,12 @@ const UNITS: [(&str, Dimension, f64); 17] = [
     ("deg/s", Dimension::AngularSpeed, DEG),
     ("rad/s^2", Dimension::AngularAcceleration, 1.0),
     ("deg/s^2", Dimension::AngularAcceleration, DEG),
+    ("N m", Dimension::Torque, 1.0),
+    ("N*m", Dimension::Torque, 1.0),
+    ("Nm", Dimension::Torque, 1.0),
+    ("mN m", Dimension::Torque, 1e-3),
+    ("N", Dimension::Force, 1.0),
+    ("mN", Dimension::Force, 1e-3),
 ];
 
 /// A number with an optional unit, as written by a user.
@@ -110,6 +133,12 @@ impl Quantity {
     /// let q = Quantity::parse("7.5 mm").unwrap();
     /// assert_eq!(q.to_si(Dimension::Length, "allowed.x").unwrap(), 0.0075);
     /// assert!(Quantity::parse("7.5 mm").unwrap().to_si(Dimension::Angle, "seed").is_err());
+    /// // Torques and forces, for allowed joint efforts.
+    /// for t in ["2.5 N m", "2.5N*m", "2.5 Nm", "2500 mN m", "2.5"] {
+    ///     assert_eq!(Quantity::parse(t).unwrap().to_si(Dimension::Torque, "t").unwrap(), 2.5, "{t}");
+    /// }
+    /// let err = Quantity::parse("2.5 N").unwrap().to_si(Dimension::Torque, "t").unwrap_err();
+    /// assert_eq!(err.to_string(), "t: '2.5 N' is not a torque (N m)");
     /// ```
     pub fn parse(text: &str) -> std::result::Result<Self, String> {
         let t = text.trim();
@@ -123,7 +152,9 @@ impl Quantity {
         let value: f64 = num.trim().parse().map_err(|_| {
             format!("'{text}' is not a number with an optional unit (like 7.5 mm or 15 deg)")
         })?;
-        let unit = unit.trim();
+        // `N  m` is `N m`: runs of spaces inside a unit count as one.
+        let unit = unit.split_whitespace().collect::<Vec<_>>().join(" ");
+        let unit = unit.as_str();
         if unit.is_empty() {
             return Ok(Self { value, unit: None });
         }

@@ -178,3 +178,36 @@ fn a_wrong_count_is_a_one_line_error_naming_the_flag() {
         assert!(err.contains("--allowed-torque"), "{err}");
     }
 }
+
+#[test]
+fn torques_with_units_equal_the_bare_si_values() {
+    // 2 N m, 1 N m, 0.5 N m, 0.1 N m, 0.1 N m, 0.05 N m in five spellings.
+    let with_units = "2 N m,1Nm,500 mN m,0.1 N*m,0.1,50mN m";
+    let bare = run_json(puma_cmd().args(["--allowed-torque", &list(&ALLOWED)]));
+    let units = run_json(puma_cmd().args(["--allowed-torque", with_units]));
+    assert_eq!(
+        f64s(&units["allowed_inertial_errors"]["allowed_torque"]),
+        ALLOWED
+    );
+    assert_eq!(bare, units);
+}
+
+#[test]
+fn a_force_for_a_revolute_joint_is_refused_naming_the_joint() {
+    let cases = [
+        ("2 N,1,0.5,0.1,0.1,0.05", "is not a torque (N m)"),
+        ("2 kg,1,0.5,0.1,0.1,0.05", "unknown unit 'kg'"),
+        ("2,1,0.5,0.1,0.1,-0.05 N m", "is not positive"),
+    ];
+    for (bad, needle) in cases {
+        let (ok, _, err) = run(puma_cmd().args(["--allowed-torque", bad]));
+        assert!(!ok);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(
+            err.contains("--allowed-torque") && err.contains(needle),
+            "{bad}: {err}"
+        );
+    }
+    let (_, _, err) = run(puma_cmd().args(["--allowed-torque", "2 N,1,0.5,0.1,0.1,0.05"]));
+    assert!(err.contains("(joint '"), "names the joint: {err}");
+}

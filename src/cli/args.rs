@@ -154,10 +154,11 @@ pub(crate) struct DynamicsArgs {
     /// `joint2.origin.z: 0.5 mm`, `joint3.axis.kx: 0.001`): adds the torque errors they cause.
     #[arg(long)]
     pub(crate) params: Option<PathBuf>,
-    /// Allowed torque errors T1,T2,.. one per joint (bare SI: N m for revolute joints, N for
-    /// prismatic ones): adds the allowed inertial-parameter errors by equal errors (the same
-    /// relative error of every parameter) and by equal effects, over the inertial parameters of
-    /// --params if given, else over every nonzero inertial parameter of the moving links.
+    /// Allowed torque errors T1,T2,.. one per joint: N m for revolute joints (`2.5Nm`, `2.5 N m`,
+    /// `2.5N*m`, `2500mN m`), N for prismatic ones (`40N`, `40 N`, `500mN`), bare numbers SI:
+    /// adds the allowed inertial-parameter errors by equal errors (the same relative error of
+    /// every parameter) and by equal effects, over the inertial parameters of --params if given,
+    /// else over every nonzero inertial parameter of the moving links.
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) allowed_torque: Option<String>,
 }

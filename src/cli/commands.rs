@@ -288,7 +288,7 @@ pub(crate) fn dynamics_cmd(args: &ChainArgs, d: &DynamicsArgs) -> Result<()> {
     let allowed = d
         .allowed_torque
         .as_deref()
-        .map(|t| super::dynamics_inverse::parse_allowed_torque(t, n))
+        .map(|t| super::dynamics_inverse::parse_allowed_torque(t, &chain))
         .transpose()?;
     let state = [q.as_slice(), qd.as_slice(), qdd.as_slice()];
     let set = d

@@ -14,27 +14,15 @@ use chainacc::model::Chain;
 use chainacc::report::dynamics::AllowedInertialReport;
 use chainacc::tolerance::Method;
 
-/// The allowed torque errors of `--allowed-torque`: one positive number per joint, bare SI
-/// (N m for revolute joints, N for prismatic ones).
-pub(crate) fn parse_allowed_torque(text: &str, n: usize) -> Result<Vec<f64>> {
-    let values: Vec<f64> = text
-        .split(',')
-        .map(|x| match x.trim().parse::<f64>() {
-            Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-            _ => bail!(
-                "--allowed-torque: '{}' is not a positive number (bare SI: N m for revolute \
-                 joints, N for prismatic ones)",
-                x.trim()
-            ),
-        })
-        .collect::<Result<_>>()?;
-    if values.len() != n {
-        bail!(
-            "--allowed-torque takes {n} values, one per joint (N m or N), got {}",
-            values.len()
-        );
-    }
-    Ok(values)
+/// The allowed torque errors of `--allowed-torque`: one positive value per joint, N m for a
+/// rotational joint and N for a prismatic one, bare numbers SI
+/// ([`chainacc::config::input::allowed_efforts`]).
+pub(crate) fn parse_allowed_torque(text: &str, chain: &Chain) -> Result<Vec<f64>> {
+    Ok(chainacc::config::input::allowed_efforts(
+        chain,
+        text,
+        "--allowed-torque",
+    )?)
 }
 
 /// Whether the nominal value of `p` is 0 up to round-off (the products of inertia of a URDF

@@ -115,6 +115,55 @@ pub fn joint_values(
         .collect()
 }
 
+/// Allowed joint efforts from a comma-separated list, one per joint: a torque for a rotational
+/// joint (N m; `N m`, `N*m`, `Nm`, `mN m`), a force for a prismatic one (N; `N`, `mN`); a bare
+/// number is SI (N m or N), as for every other quantity. Units may differ between values (a chain
+/// may mix both kinds) and a bare value is SI whatever the others carry.
+///
+/// # Errors
+/// [`Error::InvalidInput`] starting with `what`: a word that is not a number with a unit, the
+/// wrong number of values (naming the joints), or a value of the wrong dimension, not finite or
+/// not positive (naming the joint).
+///
+/// # Example
+/// ```
+/// use chainacc::{config::input, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let t = input::allowed_efforts(&chain, "2 N m, 1500 mN m, 0.5", "--allowed-torque").unwrap();
+/// assert_eq!(t, [2.0, 1.5, 0.5]);
+/// let err = input::allowed_efforts(&chain, "2 N, 1, 1", "--allowed-torque").unwrap_err();
+/// assert_eq!(
+///     err.to_string(),
+///     "--allowed-torque (joint 'joint1'): '2 N' is not a torque (N m)"
+/// );
+/// ```
+pub fn allowed_efforts(chain: &Chain, text: &str, what: &str) -> Result<Vec<f64>> {
+    let values = list_of_any_units(text, what)?;
+    if values.len() != chain.dof() {
+        return Err(Error::InvalidInput(format!(
+            "{what}: {} values given for a chain of {} joints ({}); one per joint, N m for a \
+             rotational joint, N for a prismatic one",
+            values.len(),
+            chain.dof(),
+            joint_names(chain)
+        )));
+    }
+    chain
+        .joints()
+        .iter()
+        .zip(&values)
+        .map(|(j, q)| {
+            let what = format!("{what} (joint '{}')", j.name);
+            let v = q.to_si(Dimension::of_joint_effort(j.kind), &what)?;
+            if v > 0.0 {
+                Ok(v)
+            } else {
+                Err(Error::InvalidInput(format!("{what}: {q} is not positive")))
+            }
+        })
+        .collect()
+}
+
 fn joint_names(chain: &Chain) -> String {
     chain
         .joints()
