@@ -211,3 +211,35 @@ fn a_force_for_a_revolute_joint_is_refused_naming_the_joint() {
     let (_, _, err) = run(puma_cmd().args(["--allowed-torque", "2 N,1,0.5,0.1,0.1,0.05"]));
     assert!(err.contains("(joint '"), "names the joint: {err}");
 }
+
+/// The library's [`allowed_inertial_at`] (the one implementation the binary and analyze share)
+/// gives the binary's numbers, parameter by parameter, by both methods.
+#[test]
+fn the_library_gives_the_binary_numbers() {
+    use chainacc::dynamics::allowed_inertial::allowed_inertial_at;
+    use common::cli::{PUMA_QD, PUMA_QDD};
+    let chain =
+        chainacc::urdf::load_chain(path("robots/puma560.urdf"), &Default::default()).unwrap();
+    let model = chainacc::dynamics::Model::new(&chain).unwrap();
+    let mut ws = chainacc::dynamics::Workspace::new(&model);
+    let r = allowed_inertial_at(
+        &chain,
+        &model,
+        &mut ws,
+        [&Q, &PUMA_QD, &PUMA_QDD],
+        &ALLOWED,
+        None,
+    )
+    .unwrap();
+    let v = run_json(puma_cmd().args(["--allowed-torque", &list(&ALLOWED)]));
+    let a = &v["allowed_inertial_errors"];
+    for m in &r.methods {
+        assert_eq!(names(a), m.parameters);
+        let key = m.method.name().replace('-', "_");
+        let binary = a[&key]["values"].as_array().unwrap();
+        assert_eq!(binary.len(), m.combined.len());
+        for (b, c) in binary.iter().zip(&m.combined) {
+            assert_eq!(b.as_f64(), c.value(), "{key}");
+        }
+    }
+}

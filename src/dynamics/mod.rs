@@ -42,6 +42,7 @@
 //! }
 //! ```
 
+pub mod allowed_inertial;
 pub mod crba;
 pub mod error_set;
 pub mod geometric_errors;

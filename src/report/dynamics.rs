@@ -6,6 +6,7 @@
 
 use super::tables::table;
 use crate::dynamics::Terms;
+pub use crate::dynamics::allowed_inertial::AllowedInertialReport;
 use crate::dynamics::identify::BaseParameters;
 use crate::dynamics::inertial_errors::TorqueErrors;
 use crate::dynamics::inverse::AllowedInertialErrors;
@@ -313,18 +314,6 @@ pub fn allowed_inertial_text(a: &AllowedInertialErrors) -> String {
         rows.push(vec![p.clone(), v, a.units[k].to_string()]);
     }
     out + &table(&rows, 2)
-}
-
-/// The allowed inertial errors by both methods for one state, as `chainacc dynamics
-/// --allowed-torque` prints them.
-#[derive(Debug, Clone)]
-pub struct AllowedInertialReport {
-    /// The parameters' nominal values (SI), in the order of the methods' parameters.
-    pub nominal: Vec<f64>,
-    /// The parameters left out (nominal value 0: no relative error, so no equal errors).
-    pub left_out: Vec<String>,
-    /// The allowed errors by equal errors (scaled by the nominal values) and by equal effects.
-    pub methods: Vec<AllowedInertialErrors>,
 }
 
 /// The joint whose allowed torque sets the combined value of parameter `k` (the smallest
