@@ -297,7 +297,7 @@ mod tests {
         assert_eq!(sig(-0.0123456789), "-0.0123457");
         assert_eq!(sig(123456.7), "123457");
         assert_eq!(sig(1.5e-7), "1.50000e-7");
-        for v in [0.00012345678, 3.14159265, 98765.4321, 2.5e9] {
+        for v in [0.00012345678, 2.71234567, 98765.4321, 2.5e9] {
             let back: f64 = sig(v).parse().unwrap();
             assert!((back - v).abs() <= 5e-6 * v.abs(), "{v}");
         }
