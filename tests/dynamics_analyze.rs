@@ -188,3 +188,34 @@ fn dynamics_section_errors_name_the_key() {
         assert!(err.contains(needle), "{section}: {err}");
     }
 }
+
+#[test]
+fn dynamics_errors_name_their_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("bad.yaml");
+    for bad in [
+        "joint2.origin.q: 1 mm",
+        "joint2.origin.z: { value: 0.1 mm, sigma: 0.1 mm }",
+        "joint2.origin.z: 2 deg",
+        // The message also names link2.mass (did you mean): the line is link2.mas's.
+        "link2.mas: 2%",
+        "link2.com.x: 2 deg",
+    ] {
+        let text = config(&format!(
+            "dynamics:\n  errors:\n    link2.mass: 1%\n    {bad}\n    joint2.q: 0.01 deg\n"
+        ));
+        let line = text.lines().position(|l| l.trim() == bad).unwrap() + 1;
+        std::fs::write(&cfg, &text).unwrap();
+        let (ok, _, err) = run(chainacc()
+            .arg("analyze")
+            .arg(&cfg)
+            .arg("--out")
+            .arg(dir.path().join("o")));
+        assert!(!ok, "{bad}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        let at = format!("{}:{line}: dynamics.errors: ", cfg.display());
+        assert!(err.contains(&at), "{bad}: {err} (expected {at})");
+        let key = bad.split(':').next().unwrap();
+        assert!(err.contains(key), "{bad}: {err}");
+    }
+}

@@ -48,13 +48,35 @@ pub(super) fn resolve(cfg: &LoadedConfig, chain: &Chain) -> Result<Option<Dynami
             .map_err(section)?;
     }
     let errors = match &d.errors {
-        Some(m) if !m.is_empty() => Some(ErrorSet::from_mapping(
-            m,
-            &format!("{} (dynamics.errors)", cfg.name()),
-            Some(&cfg.text),
-            chain,
-        )?),
+        Some(m) if !m.is_empty() => Some(
+            ErrorSet::from_mapping(m, &cfg.name(), Some(&section_text(&cfg.text)), chain).map_err(
+                |e| match e {
+                    crate::Error::Config { origin, message } => crate::Error::Config {
+                        origin,
+                        message: format!("dynamics.errors: {message}"),
+                    },
+                    e => cfg.error(format!("dynamics.errors: {e}")),
+                },
+            )?,
+        ),
         _ => None,
     };
     Ok(Some(DynamicsSettings { model, errors }))
+}
+
+/// `text` with every line outside the top-level `dynamics:` section blanked: the lines keep their
+/// numbers, and a key of another section (`geometric_errors:` may name `joint2.origin.z` too) is
+/// not taken for one of this section.
+fn section_text(text: &str) -> String {
+    let mut inside = false;
+    text.lines()
+        .map(|l| {
+            let top = !l.starts_with([' ', '\t', '#']) && !l.trim().is_empty();
+            if top {
+                inside = l.starts_with("dynamics:");
+            }
+            if inside { l } else { "" }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }

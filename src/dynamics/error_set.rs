@@ -12,7 +12,7 @@
 
 use super::inertial_errors::{self, TorqueErrors, perturbed_inertials};
 use super::model::Model;
-use super::parameters::{InertialError, InertialParameter, errors_from_yaml};
+use super::parameters::{InertialError, InertialParameter, errors_from_mapping};
 use super::workspace::Workspace;
 use crate::error::{Error, Result};
 use crate::errors::ErrorModel;
@@ -103,14 +103,38 @@ impl ErrorSet {
             let is_md = k.as_str().is_some_and(inertial);
             if is_md { &mut md } else { &mut geo }.insert(k.clone(), v.clone());
         }
+        // `origin:line` of a key, when `text` holds it.
+        let at = |key: &str| match text.and_then(|t| crate::errors::file::line_of(t, key)) {
+            Some(l) => format!("{origin}:{l}"),
+            None => origin.to_string(),
+        };
         let inertial = if md.is_empty() {
             Vec::new()
         } else {
-            let t = serde_yaml::to_string(&Value::Mapping(md)).map_err(|e| Error::Config {
-                origin: origin.to_string(),
-                message: e.to_string(),
-            })?;
-            errors_from_yaml(&t, origin, chain)?
+            errors_from_mapping(&md, origin, chain).map_err(|e| match e {
+                // The line of the key the message is about: the one it starts with (`key: ...`)
+                // or quotes first (`unknown ... 'key'; did you mean 'other'?`).
+                Error::Config { origin: o, message } => {
+                    let first = |k: &str| {
+                        if message.starts_with(&format!("{k}:")) {
+                            Some(0)
+                        } else {
+                            message.find(&format!("'{k}'"))
+                        }
+                    };
+                    let key = md
+                        .keys()
+                        .filter_map(|k| k.as_str())
+                        .filter_map(|k| first(k).map(|p| (p, k)))
+                        .min()
+                        .map(|(_, k)| k);
+                    Error::Config {
+                        origin: key.map_or(o, at),
+                        message,
+                    }
+                }
+                e => e,
+            })?
         };
         let geometric = if geo.is_empty() {
             ParameterSet::with_values(model.catalogue(), Vec::new(), Vec::new())?
@@ -118,12 +142,12 @@ impl ErrorSet {
             crate::errors::file::from_mapping(model.catalogue(), &geo, origin, text)?
         };
         if let Some(k) = geometric.sigmas.iter().position(Option::is_some) {
+            let name = &model.catalogue().get(geometric.indices[k]).name;
             return Err(Error::Config {
-                origin: origin.to_string(),
+                origin: at(name),
                 message: format!(
-                    "{}: torque errors take a signed error or a bound (like 0.5 mm), not a \
-                     standard deviation",
-                    model.catalogue().get(geometric.indices[k]).name
+                    "{name}: torque errors take a signed error or a bound (like 0.5 mm), not a \
+                     standard deviation"
                 ),
             });
         }

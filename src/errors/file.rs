@@ -189,7 +189,7 @@ fn yaml_text(v: &Value) -> String {
 }
 
 /// The 1-based line whose first word is `key:` (quoted or not).
-fn line_of(text: &str, key: &str) -> Option<usize> {
+pub(crate) fn line_of(text: &str, key: &str) -> Option<usize> {
     text.lines()
         .position(|l| {
             let t = l.trim_start().trim_start_matches(['"', '\'']);
