@@ -48,6 +48,7 @@ pub mod geometric_errors;
 pub mod identify;
 pub mod inertial_errors;
 pub mod inverse;
+mod local;
 pub mod model;
 pub mod parameters;
 pub mod regressor;
@@ -59,7 +60,9 @@ mod workspace;
 pub use crba::{coriolis_matrix, forward_dynamics, mass_matrix};
 pub use model::{DEFAULT_GRAVITY, Drive, Model, MovingBody};
 pub use regressor::{regressor, regressor_parameter_names};
-pub use rnea::{gravity_torque, kinetic_energy, potential_energy, rnea, velocity_torque};
+pub use rnea::{
+    gravity_torque, kinetic_energy, potential_energy, rnea, rnea_base_frame, velocity_torque,
+};
 pub use spatial::{SpatialInertia, Wrench};
 pub use terms::{Terms, terms};
 pub use workspace::Workspace;

@@ -14,6 +14,7 @@
 //! parallel-axis theorem, as one [`SpatialInertia`] (the seed's pseudo-inertia `I_ps` of body `i`,
 //! eq. 28-32). Links on the base's body do not move and do not count.
 
+use super::local::LocalChain;
 use super::spatial::SpatialInertia;
 use crate::error::{Error, Result};
 use crate::model::screw::{Pose, Screw};
@@ -58,6 +59,10 @@ pub struct Model {
     gravity: Vector3<f64>,
     dof: usize,
     coordinate_names: Vec<String>,
+    /// The motions compiled for the local recursion ([`super::local`]); `None` for long chains
+    /// and for models whose geometry was changed ([`Model::with_geometry`]).
+    #[serde(skip)]
+    local: Option<LocalChain>,
 }
 
 impl Model {
@@ -165,6 +170,7 @@ impl Model {
             gravity: DEFAULT_GRAVITY,
             dof: chain.dof(),
             coordinate_names: chain.joints().iter().map(|j| j.name.clone()).collect(),
+            local: chain.kernel().and_then(LocalChain::new),
         })
     }
 
@@ -197,6 +203,9 @@ impl Model {
         let mut m = self.clone();
         m.screws = screws;
         m.homes = homes;
+        // The compiled placements are the nominal ones: the changed model takes the base-frame
+        // recursion.
+        m.local = None;
         m
     }
 
@@ -213,6 +222,11 @@ impl Model {
         }
         self.gravity = g;
         Ok(self)
+    }
+
+    /// The motions compiled for the local recursion, if the chain has them.
+    pub(crate) fn local(&self) -> Option<&LocalChain> {
+        self.local.as_ref()
     }
 
     /// The gravity vector (m/s^2, base frame).

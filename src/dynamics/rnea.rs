@@ -94,8 +94,10 @@ pub(super) fn pass(
 ///   [`Model::check`].
 ///
 /// # Performance
-/// `O(n)`: one exponential, one inertia transform and a few cross products per motion; no
-/// allocation.
+/// `O(n)`, no allocation. Chains of at most 8 motions with their nominal geometry run the
+/// recursion in the bodies' own frames, specialised per joint ([`super::local`], what Pinocchio's
+/// `rnea` does); others the base-frame recursion above ([`rnea_base_frame`]): one exponential,
+/// one inertia transform and a few cross products per motion. The two are equal to rounding.
 ///
 /// # Example
 /// A body held still against gravity needs `g(q)`; the PUMA 560 stretched out (`q = 0`) holds its
@@ -111,6 +113,28 @@ pub(super) fn pass(
 /// assert!(tau[1] > 30.0 && tau[0].abs() < 1e-12);
 /// ```
 pub fn rnea<'w>(
+    model: &Model,
+    ws: &'w mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> &'w [f64] {
+    match model.local() {
+        Some(local) => {
+            super::local::rnea_local(model, local, q, qd, qdd, &mut ws.pass.torques);
+            &ws.pass.torques
+        }
+        None => rnea_base_frame(model, ws, q, qd, qdd),
+    }
+}
+
+/// [`rnea`] by the base-frame recursion of this module's documentation, whatever the chain: the
+/// reference the local recursion is checked against. It also leaves the body poses, screw axes
+/// and twists in the workspace ([`Workspace::body_poses`], [`Workspace::body_velocities`]).
+///
+/// [`Workspace::body_poses`]: super::Workspace::body_poses
+/// [`Workspace::body_velocities`]: super::Workspace::body_velocities
+pub fn rnea_base_frame<'w>(
     model: &Model,
     ws: &'w mut Workspace,
     q: &[f64],

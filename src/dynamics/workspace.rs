@@ -81,17 +81,21 @@ impl Workspace {
         }
     }
 
-    /// The body frames `T_i(q)` (base frame) of the last kernel call.
+    /// The body frames `T_i(q)` (base frame) of the last base-frame kernel call (every kernel but
+    /// [`super::rnea`] on a short chain, which runs in the bodies' frames: call
+    /// [`super::rnea_base_frame`] to have these).
     pub fn body_poses(&self) -> &[Pose] {
         &self.kin.poses
     }
 
-    /// The space-frame screw axis of every motion at the last kernel call's `q`.
+    /// The space-frame screw axis of every motion at the last base-frame kernel call's `q` (see
+    /// [`Workspace::body_poses`]).
     pub fn motion_columns(&self) -> &[Screw] {
         &self.kin.columns
     }
 
-    /// The twist of every body (base frame, angular first) of the last inverse-dynamics pass.
+    /// The twist of every body (base frame, angular first) of the last base-frame inverse-dynamics
+    /// pass (see [`Workspace::body_poses`]).
     pub fn body_velocities(&self) -> &[Screw] {
         &self.pass.velocities
     }
