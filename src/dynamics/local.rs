@@ -156,12 +156,102 @@ fn turn_about(r: &mut [V3; 3], a: V3, c: f64, s: f64) {
     *r = [rotate(r, m[0]), rotate(r, m[1]), rotate(r, m[2])];
 }
 
-/// A unit vector times `s`: `s e_axis`.
+/// A joint placement's rotation: a turn about a unit axis (an origin without rotation and a
+/// revolute joint about a unit axis: `R^T x` costs four products) or a matrix.
+#[derive(Debug, Clone, Copy)]
+enum Rotation {
+    /// `Rot_axis` with cosine `c` and sine `s`.
+    Turn { axis: usize, c: f64, s: f64 },
+    /// The columns of `R`.
+    Matrix([V3; 3]),
+}
+
+/// The two axes that turn about `axis`, in the order of [`turn`].
 #[inline(always)]
-fn unit(axis: usize, s: f64) -> V3 {
-    let mut u = [0.0; 3];
-    u[axis] = s;
-    u
+fn others(axis: usize) -> (usize, usize) {
+    match axis {
+        0 => (1, 2),
+        1 => (2, 0),
+        _ => (0, 1),
+    }
+}
+
+impl Rotation {
+    /// `R x`.
+    #[inline(always)]
+    fn apply(&self, x: V3) -> V3 {
+        match *self {
+            Rotation::Turn { axis, c, s } => {
+                let each = |k: usize| {
+                    let (i, j) = others(k);
+                    let mut y = x;
+                    y[i] = c * x[i] - s * x[j];
+                    y[j] = s * x[i] + c * x[j];
+                    y
+                };
+                match axis {
+                    0 => each(0),
+                    1 => each(1),
+                    _ => each(2),
+                }
+            }
+            Rotation::Matrix(r) => rotate(&r, x),
+        }
+    }
+
+    /// `R^T x`.
+    #[inline(always)]
+    fn apply_back(&self, x: V3) -> V3 {
+        match *self {
+            Rotation::Turn { axis, c, s } => {
+                let each = |k: usize| {
+                    let (i, j) = others(k);
+                    let mut y = x;
+                    y[i] = c * x[i] + s * x[j];
+                    y[j] = c * x[j] - s * x[i];
+                    y
+                };
+                match axis {
+                    0 => each(0),
+                    1 => each(1),
+                    _ => each(2),
+                }
+            }
+            Rotation::Matrix(r) => rotate_back(&r, x),
+        }
+    }
+}
+
+/// `x + s e_axis`, the axis a constant at each call site.
+#[inline(always)]
+fn add_unit(x: V3, axis: usize, s: f64) -> V3 {
+    let mut y = x;
+    match axis {
+        0 => y[0] += s,
+        1 => y[1] += s,
+        _ => y[2] += s,
+    }
+    y
+}
+
+/// `x x (s e_axis)`.
+#[inline(always)]
+fn cross_unit(x: V3, axis: usize, s: f64) -> V3 {
+    match axis {
+        0 => [0.0, x[2] * s, -x[1] * s],
+        1 => [-x[2] * s, 0.0, x[0] * s],
+        _ => [x[1] * s, -x[0] * s, 0.0],
+    }
+}
+
+/// `x[axis]`.
+#[inline(always)]
+fn entry(x: V3, axis: usize) -> f64 {
+    match axis {
+        0 => x[0],
+        1 => x[1],
+        _ => x[2],
+    }
 }
 
 /// The inverse dynamics by the local recursion into `tau` (one entry per coordinate, zeroed
@@ -177,7 +267,19 @@ pub(crate) fn rnea_local(
     tau: &mut [f64],
 ) {
     const N: usize = MAX_LOCAL_MOTIONS;
-    let mut rot = [IDENTITY; N];
+    // The joint values and their sines first: independent of the recursion, they run in
+    // parallel instead of lengthening its chain of products.
+    let mut values = [(0.0, 0.0, 1.0, 0.0, 0.0); N];
+    for (x, j) in values.iter_mut().zip(&chain.joints) {
+        let (m, c) = (j.multiplier, j.coordinate);
+        let th = m * q[c] + j.offset;
+        let (s, co) = match j.motion {
+            JointMotion::RevoluteUnit { .. } | JointMotion::RevoluteGeneral { .. } => sin_cos(th),
+            _ => (0.0, 1.0),
+        };
+        *x = (th, s, co, m * qd[c], m * qdd[c]);
+    }
+    let mut rot = [Rotation::Matrix(IDENTITY); N];
     let mut pos = [[0.0; 3]; N];
     let mut force = [[[0.0; 3]; 2]; N];
     // Twist (w, v) and acceleration (dw, dv) of the previous body, its own frame.
@@ -186,46 +288,57 @@ pub(crate) fn rnea_local(
     let (mut dw, mut dv) = ([0.0; 3], [-g.x, -g.y, -g.z]);
     let bodies = model.bodies();
     for (i, j) in chain.joints.iter().enumerate() {
-        let (m, c) = (j.multiplier, j.coordinate);
-        let (th, thd, thdd) = (m * q[c] + j.offset, m * qd[c], m * qdd[c]);
+        let (th, s, co, thd, thdd) = values[i];
         // The placement X_i = (R, p): origin times the joint's motion.
-        let mut r = j.rotation;
         let mut p = j.translation;
-        match j.motion {
+        let r = match j.motion {
+            JointMotion::RevoluteUnit { axis, sign } if j.identity => Rotation::Turn {
+                axis,
+                c: co,
+                s: s * sign,
+            },
             JointMotion::RevoluteUnit { axis, sign } => {
-                let (s, co) = sin_cos(th);
+                let mut r = j.rotation;
                 turn(&mut r, axis, co, s * sign);
+                Rotation::Matrix(r)
             }
             JointMotion::RevoluteGeneral { a } => {
-                let (s, co) = sin_cos(th);
+                let mut r = j.rotation;
                 turn_about(&mut r, a, co, s);
+                Rotation::Matrix(r)
             }
             JointMotion::PrismaticUnit { axis, sign } => {
-                let d = if j.identity {
-                    unit(axis, sign)
-                } else {
-                    scale(r[axis], sign)
-                };
-                p = add(p, scale(d, th));
+                p = add(p, scale(j.rotation[axis], sign * th));
+                Rotation::Matrix(j.rotation)
             }
-            JointMotion::PrismaticGeneral { a } => p = add(p, scale(rotate(&r, a), th)),
-        }
+            JointMotion::PrismaticGeneral { a } => {
+                p = add(p, scale(rotate(&j.rotation, a), th));
+                Rotation::Matrix(j.rotation)
+            }
+        };
         // X^-1 of the previous body's twist and acceleration.
-        let wi = rotate_back(&r, w);
-        let vi = rotate_back(&r, add(v, cross(w, p)));
-        let dwi = rotate_back(&r, dw);
-        let dvi = rotate_back(&r, add(dv, cross(dw, p)));
+        let wi = r.apply_back(w);
+        let vi = r.apply_back(add(v, cross(w, p)));
+        let dwi = r.apply_back(dw);
+        let dvi = r.apply_back(add(dv, cross(dw, p)));
         // Plus the joint's own motion S th', S th'' and V_i x S th'.
         (w, v, dw, dv) = match j.motion {
             JointMotion::RevoluteUnit { axis, sign } => {
                 let (sd, sdd) = (sign * thd, sign * thdd);
-                let mut w = wi;
-                w[axis] += sd;
-                let mut dw = dwi;
-                dw[axis] += sdd;
                 // V x (e sd, 0) = (w x e sd, v x e sd); w x e = w_i x e (e x e = 0).
-                let e = unit(axis, sd);
-                (w, vi, add(dw, cross(wi, e)), add(dvi, cross(vi, e)))
+                let own = |k: usize| {
+                    (
+                        add_unit(wi, k, sd),
+                        vi,
+                        add(add_unit(dwi, k, sdd), cross_unit(wi, k, sd)),
+                        add(dvi, cross_unit(vi, k, sd)),
+                    )
+                };
+                match axis {
+                    0 => own(0),
+                    1 => own(1),
+                    _ => own(2),
+                }
             }
             JointMotion::RevoluteGeneral { a } => {
                 let e = scale(a, thd);
@@ -234,12 +347,20 @@ pub(crate) fn rnea_local(
                 (w, vi, dw, add(dvi, cross(vi, e)))
             }
             JointMotion::PrismaticUnit { axis, sign } => {
-                let e = unit(axis, sign * thd);
-                let mut v = vi;
-                v[axis] += sign * thd;
-                let mut dv = dvi;
-                dv[axis] += sign * thdd;
-                (wi, v, dwi, add(dv, cross(wi, e)))
+                let (sd, sdd) = (sign * thd, sign * thdd);
+                let own = |k: usize| {
+                    (
+                        wi,
+                        add_unit(vi, k, sd),
+                        dwi,
+                        add(add_unit(dvi, k, sdd), cross_unit(wi, k, sd)),
+                    )
+                };
+                match axis {
+                    0 => own(0),
+                    1 => own(1),
+                    _ => own(2),
+                }
             }
             JointMotion::PrismaticGeneral { a } => {
                 let e = scale(a, thd);
@@ -247,23 +368,7 @@ pub(crate) fn rnea_local(
                 (wi, add(vi, e), dwi, dv)
             }
         };
-        // F = G a + V x* (G V), G about the body frame's origin.
-        let b = &bodies[i].inertia;
-        let (mass, h, inertia) = (b.mass, b.first_moment, &b.inertia);
-        let h = [h.x, h.y, h.z];
-        let iw = |x: V3| {
-            [
-                inertia[(0, 0)] * x[0] + inertia[(0, 1)] * x[1] + inertia[(0, 2)] * x[2],
-                inertia[(1, 0)] * x[0] + inertia[(1, 1)] * x[1] + inertia[(1, 2)] * x[2],
-                inertia[(2, 0)] * x[0] + inertia[(2, 1)] * x[1] + inertia[(2, 2)] * x[2],
-            ]
-        };
-        let (mn, mf) = (add(iw(w), cross(h, v)), add(scale(v, mass), cross(w, h)));
-        let (an, af) = (add(iw(dw), cross(h, dv)), add(scale(dv, mass), cross(dw, h)));
-        force[i] = [
-            add(an, add(cross(w, mn), cross(v, mf))),
-            add(af, cross(w, mf)),
-        ];
+        force[i] = body_force(&bodies[i].inertia, w, v, dw, dv);
         rot[i] = r;
         pos[i] = p;
     }
@@ -274,16 +379,37 @@ pub(crate) fn rnea_local(
         n = add(n, force[i][0]);
         f = add(f, force[i][1]);
         let t = match j.motion {
-            JointMotion::RevoluteUnit { axis, sign } => sign * n[axis],
+            JointMotion::RevoluteUnit { axis, sign } => sign * entry(n, axis),
             JointMotion::RevoluteGeneral { a } => dot(a, n),
-            JointMotion::PrismaticUnit { axis, sign } => sign * f[axis],
+            JointMotion::PrismaticUnit { axis, sign } => sign * entry(f, axis),
             JointMotion::PrismaticGeneral { a } => dot(a, f),
         };
         tau[j.coordinate] += j.multiplier * t;
         if i > 0 {
-            let rf = rotate(&rot[i], f);
-            n = add(rotate(&rot[i], n), cross(pos[i], rf));
+            let rf = rot[i].apply(f);
+            n = add(rot[i].apply(n), cross(pos[i], rf));
             f = rf;
         }
     }
+}
+
+/// The net wrench `F = G a + V x* (G V)` on a body of spatial inertia `b` (about its frame's
+/// origin) with the twist `(w, v)` and the acceleration `(dw, dv)`, its frame.
+#[inline(always)]
+fn body_force(b: &super::spatial::SpatialInertia, w: V3, v: V3, dw: V3, dv: V3) -> [V3; 2] {
+    let (mass, h, inertia) = (b.mass, b.first_moment, &b.inertia);
+    let h = [h.x, h.y, h.z];
+    let iw = |x: V3| {
+        [
+            inertia[(0, 0)] * x[0] + inertia[(0, 1)] * x[1] + inertia[(0, 2)] * x[2],
+            inertia[(1, 0)] * x[0] + inertia[(1, 1)] * x[1] + inertia[(1, 2)] * x[2],
+            inertia[(2, 0)] * x[0] + inertia[(2, 1)] * x[1] + inertia[(2, 2)] * x[2],
+        ]
+    };
+    let (mn, mf) = (add(iw(w), cross(h, v)), add(scale(v, mass), cross(w, h)));
+    let (an, af) = (add(iw(dw), cross(h, dv)), add(scale(dv, mass), cross(dw, h)));
+    [
+        add(an, add(cross(w, mn), cross(v, mf))),
+        add(af, cross(w, mf)),
+    ]
 }
