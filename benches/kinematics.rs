@@ -5,10 +5,13 @@
 //! * `fk/<robot>`: the tool pose;
 //! * `fk_jacobian/<robot>`: the tool pose and the 6 x n tool Jacobian (Pinocchio's
 //!   `computeFrameJacobian(LOCAL_WORLD_ALIGNED)`);
-//! * `point_jacobian/<robot>`: the tool point and the 3 x n tool-point Jacobian;
+//! * `point_jacobian/<robot>`: the tool point and the 3 x n tool-point Jacobian (`fused`: the
+//!   position-only [`fused::PointJacobian`]; target <= 100 ns on the UR5);
 //! * `point_tolerances/<robot>`: the paper's problem at one point, tool-point Jacobian and
 //!   equal-errors tolerances (`general` also computes the conditioning, as `analyze` reports it;
-//!   `fused` without it, `fused_conditioning` with the fixed-size one);
+//!   `fused` on the full [`FrameJacobian`] without it, `fused_point` on the position-only
+//!   [`fused::PointJacobian`] (the target row, <= 200 ns on the UR5), `fused_conditioning` with
+//!   the fixed-size conditioning);
 //! * `ik_pose_warm/<robot>`: Newton-Raphson to a pose target 0.01 rad away in every joint.
 //!
 //! Configurations cycle through 64 random ones within the limits, as Pinocchio's timing does.
@@ -95,10 +98,12 @@ fn jacobian_rows(c: &mut Criterion, r: &Robot) {
             black_box((ws.point(), &jp));
         })
     });
+    let mut pj = fused::PointJacobian::default();
     g.bench_function(BenchmarkId::new("fused", r.name), |b| {
         b.iter(|| {
             i += 1;
-            fused::point_jacobian(kernel, black_box(r.q(i)))
+            pj.update(kernel, black_box(r.q(i)));
+            black_box(&pj);
         })
     });
     g.finish();
@@ -130,6 +135,16 @@ fn tolerance_rows(c: &mut Criterion, r: &Robot) {
             i += 1;
             fj.update(kernel, black_box(r.q(i)));
             tolerance::point::equal_errors(&fj, [0.0075, 0.0075, 0.0125], scales.as_deref())
+        })
+    });
+    // The paper's problem at one point: the position-only Jacobian and equal errors (the target
+    // row of issue 13, at most 200 ns on the UR5).
+    let mut pj = fused::PointJacobian::default();
+    g.bench_function(BenchmarkId::new("fused_point", r.name), |b| {
+        b.iter(|| {
+            i += 1;
+            pj.update(kernel, black_box(r.q(i)));
+            tolerance::point::equal_errors_at(&pj, [0.0075, 0.0075, 0.0125], scales.as_deref())
         })
     });
     g.bench_function(BenchmarkId::new("fused_conditioning", r.name), |b| {

@@ -24,7 +24,11 @@ fn check(chain: &Chain, what: &str, samples: usize, rng: &mut Pcg64) -> f64 {
     let mut largest = 0.0f64;
     for gravity in [
         Vector3::new(0.0, 0.0, -9.81),
-        Vector3::new(rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0), 3.0),
+        Vector3::new(
+            rng.random_range(-5.0..5.0),
+            rng.random_range(-5.0..5.0),
+            3.0,
+        ),
     ] {
         let model = Model::new(chain).unwrap().with_gravity(gravity).unwrap();
         let mut ws = Workspace::new(&model);
@@ -60,7 +64,10 @@ fn bundled_robots() {
         });
         assert!(chain.kernel().is_some(), "{name}: compiled");
         let largest = check(&chain, name, 200, &mut rng);
-        assert!(largest > 1.0, "{name}: torques {largest} N m are not trivial");
+        assert!(
+            largest > 1.0,
+            "{name}: torques {largest} N m are not trivial"
+        );
     }
 }
 

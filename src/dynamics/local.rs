@@ -149,9 +149,21 @@ fn turn_about(r: &mut [V3; 3], a: V3, c: f64, s: f64) {
     let t = 1.0 - c;
     let [x, y, z] = a;
     let m = [
-        [1.0 - t * (y * y + z * z), t * x * y + s * z, t * x * z - s * y],
-        [t * x * y - s * z, 1.0 - t * (x * x + z * z), t * y * z + s * x],
-        [t * x * z + s * y, t * y * z - s * x, 1.0 - t * (x * x + y * y)],
+        [
+            1.0 - t * (y * y + z * z),
+            t * x * y + s * z,
+            t * x * z - s * y,
+        ],
+        [
+            t * x * y - s * z,
+            1.0 - t * (x * x + z * z),
+            t * y * z + s * x,
+        ],
+        [
+            t * x * z + s * y,
+            t * y * z - s * x,
+            1.0 - t * (x * x + y * y),
+        ],
     ];
     *r = [rotate(r, m[0]), rotate(r, m[1]), rotate(r, m[2])];
 }
@@ -407,7 +419,10 @@ fn body_force(b: &super::spatial::SpatialInertia, w: V3, v: V3, dw: V3, dv: V3) 
         ]
     };
     let (mn, mf) = (add(iw(w), cross(h, v)), add(scale(v, mass), cross(w, h)));
-    let (an, af) = (add(iw(dw), cross(h, dv)), add(scale(dv, mass), cross(dw, h)));
+    let (an, af) = (
+        add(iw(dw), cross(h, dv)),
+        add(scale(dv, mass), cross(dw, h)),
+    );
     [
         add(an, add(cross(w, mn), cross(v, mf))),
         add(af, cross(w, mf)),

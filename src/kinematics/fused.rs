@@ -409,8 +409,132 @@ impl FrameJacobian {
     }
 }
 
+/// The tool point and the 3 x n tool-point Jacobian of one configuration, in fixed-size storage:
+/// the position part of [`FrameJacobian`] only. `Copy`, no heap.
+///
+/// Column `i` of a revolute joint is `w_i x (p - p_i)` (its unit axis `w_i` and its frame's
+/// origin `p_i`, base frame), of a prismatic one its direction `d_i`: the same values as
+/// [`FrameJacobian::point_column`] (`v_i + w_i x p` with `v_i = p_i x w_i`) with fewer products,
+/// and neither the linear space-Jacobian parts nor the tool's orientation are formed. Mimic
+/// chains sum `m` times the columns of the motions of a coordinate.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PointJacobian {
+    point: [f64; 3],
+    cols: [[f64; 3]; MAX_COORDINATES],
+    dof: usize,
+}
+
+impl PointJacobian {
+    /// Evaluates the tool point and the tool-point Jacobian at `q` (one value per coordinate,
+    /// rad or m; its length is not checked).
+    #[inline]
+    pub fn update(&mut self, kernel: &Kernel, q: &[f64]) {
+        self.point = point_and_columns(kernel, q, &mut self.cols);
+        self.dof = kernel.dof;
+    }
+
+    /// The number of coordinates of the last update.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The tool point `p(q)` (m, base frame).
+    #[inline]
+    pub fn point(&self) -> Vector3<f64> {
+        self.point.into()
+    }
+
+    /// The columns `d p / d q_j` (m per rad or m per m, base frame; the first
+    /// [`PointJacobian::dof`] are set).
+    #[inline]
+    pub fn columns(&self) -> &[[f64; 3]; MAX_COORDINATES] {
+        &self.cols
+    }
+}
+
+#[multiversion::multiversion(targets("x86_64+avx512f+avx512vl+avx2+fma", "x86_64+avx2+fma"))]
+fn point_and_columns(
+    kernel: &Kernel,
+    q: &[f64],
+    out: &mut [[f64; 3]; MAX_COORDINATES],
+) -> [f64; 3] {
+    if kernel.mimic || kernel.joints.len() > MAX_COORDINATES {
+        let mut cols = Columns::zero();
+        let f = evaluate::<f64>(kernel, q, Some(&mut cols));
+        for (i, o) in out.iter_mut().enumerate().take(kernel.dof) {
+            *o = point_column(&cols, i, f.p);
+        }
+        return f.p;
+    }
+    let mut f = Frame {
+        r: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        p: [0.0; 3],
+    };
+    let mut values = [(0.0, 0.0, 1.0); MAX_COORDINATES];
+    for (v, j) in values.iter_mut().zip(&kernel.joints) {
+        let theta = joint_value(j, q);
+        let (s, c) = match j.motion {
+            JointMotion::RevoluteUnit { .. } | JointMotion::RevoluteGeneral { .. } => {
+                crate::kinematics::lanes::sin_cos(theta)
+            }
+            _ => (0.0, 1.0),
+        };
+        *v = (theta, s, c);
+    }
+    // Per motion (one per coordinate here): the axis w into `out` and the origin p_i of a
+    // revolute joint (bit set in `revolute`), or the direction d of a prismatic one.
+    let mut origins = [[0.0; 3]; MAX_COORDINATES];
+    let mut revolute = 0u32;
+    for (index, j) in kernel.joints.iter().enumerate() {
+        let (theta, s, c) = values[index];
+        apply_origin(&mut f, &j.rotation, j.translation);
+        let k = j.coordinate;
+        match j.motion {
+            JointMotion::RevoluteUnit { axis, sign } => {
+                out[k] = scale3(f.r[axis], sign);
+                let s = s * sign;
+                match axis {
+                    0 => turn(&mut f.r, 0, c, s),
+                    1 => turn(&mut f.r, 1, c, s),
+                    _ => turn(&mut f.r, 2, c, s),
+                }
+                origins[k] = f.p;
+                revolute |= 1 << k;
+            }
+            JointMotion::RevoluteGeneral { a } => {
+                out[k] = rotate(&f.r, a);
+                f.r = rodrigues(&f.r, a, s, c);
+                origins[k] = f.p;
+                revolute |= 1 << k;
+            }
+            JointMotion::PrismaticUnit { axis, sign } => {
+                let d = scale3(f.r[axis], sign);
+                f.p = add3(f.p, scale3(d, theta));
+                out[k] = d;
+            }
+            JointMotion::PrismaticGeneral { a } => {
+                let d = rotate(&f.r, a);
+                f.p = add3(f.p, scale3(d, theta));
+                out[k] = d;
+            }
+        }
+    }
+    // The tip's translation only: the tool's orientation is not needed.
+    for (k, &x) in kernel.tip_translation.iter().enumerate() {
+        if x != 0.0 {
+            f.p = add3(f.p, scale3(f.r[k], x));
+        }
+    }
+    for (k, (o, pi)) in out.iter_mut().zip(&origins).enumerate().take(kernel.dof) {
+        if revolute & (1 << k) != 0 {
+            *o = cross(*o, [f.p[0] - pi[0], f.p[1] - pi[1], f.p[2] - pi[2]]);
+        }
+    }
+    f.p
+}
+
 /// The tool point and the 3 x n tool-point Jacobian at `q`: the first `kernel.dof` columns
-/// (m per rad or m per m, base frame).
+/// (m per rad or m per m, base frame), by [`PointJacobian`].
 ///
 /// # Example
 /// ```
@@ -421,7 +545,7 @@ impl FrameJacobian {
 /// ```
 #[inline]
 pub fn point_jacobian(kernel: &Kernel, q: &[f64]) -> (Vector3<f64>, [[f64; 3]; MAX_COORDINATES]) {
-    let mut fj = FrameJacobian::default();
-    fj.update(kernel, q);
-    (fj.point(), fj.point_columns())
+    let mut pj = PointJacobian::default();
+    pj.update(kernel, q);
+    (pj.point(), pj.cols)
 }

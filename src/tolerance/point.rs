@@ -8,7 +8,7 @@
 //! equals the general one to about 1e-15), so trajectories, maps and batches can run it per point
 //! and build the full [`crate::tolerance::Tolerances`] only for what they report.
 
-use crate::kinematics::fused::FrameJacobian;
+use crate::kinematics::fused::{FrameJacobian, PointJacobian};
 use crate::model::kernel::MAX_COORDINATES;
 use crate::tolerance::{
     IMMOBILE_TOLERANCE, JointTolerance, NEAR_SINGULAR_CONDITION, ZERO_SENSITIVITY,
@@ -62,41 +62,85 @@ pub fn equal_errors(
     allowed: [f64; 3],
     scales: Option<&[f64]>,
 ) -> PointTolerances {
-    let n = fj.dof();
-    let cols = fj.point_columns();
-    let mut largest = f64::MIN_POSITIVE;
-    for c in cols.iter().take(n) {
-        for v in c {
-            largest = largest.max(v.abs());
-        }
-    }
-    let zero = ZERO_SENSITIVITY * largest;
+    equal_errors_of(fj.point(), &fj.point_columns(), fj.dof(), allowed, scales)
+}
+
+/// [`equal_errors`] from the tool-point Jacobian of the last [`PointJacobian::update`] (the
+/// position part only: what the x, y, z rows need).
+///
+/// # Example
+/// ```
+/// use chainacc::{kinematics::fused::{FrameJacobian, PointJacobian}, tolerance, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let (mut fj, mut pj) = (FrameJacobian::default(), PointJacobian::default());
+/// fj.update(chain.kernel().unwrap(), &[0.26, 0.64, -1.37]);
+/// pj.update(chain.kernel().unwrap(), &[0.26, 0.64, -1.37]);
+/// let a = tolerance::point::equal_errors(&fj, [0.0075, 0.0075, 0.0125], None);
+/// let b = tolerance::point::equal_errors_at(&pj, [0.0075, 0.0075, 0.0125], None);
+/// let (ta, tb) = (a.combined[1].value().unwrap(), b.combined[1].value().unwrap());
+/// approx::assert_relative_eq!(ta, tb, max_relative = 1e-14);
+/// ```
+pub fn equal_errors_at(
+    pj: &PointJacobian,
+    allowed: [f64; 3],
+    scales: Option<&[f64]>,
+) -> PointTolerances {
+    equal_errors_of(pj.point(), pj.columns(), pj.dof(), allowed, scales)
+}
+
+/// Eq. 16 on the columns `cols` (the first `n`) of a tool-point Jacobian at `point`.
+///
+/// Every row's sum and largest entry come from one pass; the combined tolerance of joint `j` is
+/// `c_j min_a t_a` (the same number as `min_a c_j t_a`: rounding is monotone).
+#[inline]
+fn equal_errors_of(
+    point: Vector3<f64>,
+    cols: &[[f64; 3]; MAX_COORDINATES],
+    n: usize,
+    allowed: [f64; 3],
+    scales: Option<&[f64]>,
+) -> PointTolerances {
     let mut sums = [0.0; 3];
-    let mut moves = [false; 3];
+    let mut row_max = [0.0f64; 3];
     for (j, c) in cols.iter().enumerate().take(n) {
         let cj = scales.map_or(1.0, |s| s[j]);
         for a in 0..3 {
             let s = c[a].abs();
             sums[a] += s * cj;
-            moves[a] |= s > zero;
+            row_max[a] = row_max[a].max(s);
         }
     }
+    let largest = row_max[0]
+        .max(row_max[1])
+        .max(row_max[2])
+        .max(f64::MIN_POSITIVE);
+    let zero = ZERO_SENSITIVITY * largest;
     let mut axes = [[JointTolerance::Unconstrained; MAX_COORDINATES]; 3];
     let mut combined = [JointTolerance::Unconstrained; MAX_COORDINATES];
+    let mut smallest: Option<f64> = None;
     for a in 0..3 {
-        if !moves[a] {
+        if row_max[a] <= zero {
             continue;
         }
         let t = allowed[a] / sums[a];
-        for j in 0..n {
-            let v = JointTolerance::Limited(scales.map_or(1.0, |s| s[j]) * t);
-            axes[a][j] = v;
-            combined[j] = combined[j].min(v);
+        smallest = Some(smallest.map_or(t, |m| m.min(t)));
+        match scales {
+            None => axes[a][..n].fill(JointTolerance::Limited(t)),
+            Some(sc) => {
+                for (x, c) in axes[a].iter_mut().zip(sc).take(n) {
+                    *x = JointTolerance::Limited(c * t);
+                }
+            }
+        }
+    }
+    if let Some(t) = smallest {
+        for (j, x) in combined.iter_mut().enumerate().take(n) {
+            *x = JointTolerance::Limited(scales.map_or(1.0, |s| s[j]) * t);
         }
     }
     PointTolerances {
         dof: n,
-        point: fj.point(),
+        point,
         sums,
         axes,
         combined,
