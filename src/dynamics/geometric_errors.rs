@@ -262,7 +262,7 @@ pub fn torque_sensitivity(
     state: [&[f64]; 3],
 ) -> DMatrix<f64> {
     let [q, qd, qdd] = state;
-    super::rnea(model, ws, q, qd, qdd);
+    super::rnea_base_frame(model, ws, q, qd, qdd);
     let mut ews = ErrorWorkspace::new(em);
     ews.update(em.chain(), q);
     let twists = parameter_twists(em, &ews, set);

@@ -5,7 +5,10 @@
 //! from a [`crate::Chain`]; every algorithm is a free function over it and a reusable
 //! [`Workspace`], allocation-free, in the style of Pinocchio's `Model` / `Data`. Everything is
 //! computed in the base frame from the space-frame screw axes, as the seed does with its matrix
-//! exponentials (no link frames). Units: SI (N m, N, kg, m, rad, s); twists and wrenches angular
+//! exponentials (no link frames), except the public [`rnea`] on chains of at most 8 motions, which
+//! runs the same recursion in the bodies' own frames, specialised per joint (equal to rounding;
+//! [`rnea_base_frame`] is the base-frame one, which the library's analyses call). Units: SI
+//! (N m, N, kg, m, rad, s); twists and wrenches angular
 //! first.
 //!
 //! - [`model`]: the [`Model`]: bodies, merged inertials ([`MovingBody`]), gravity.

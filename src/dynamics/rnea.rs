@@ -109,7 +109,10 @@ pub(super) fn pass(
 /// let mut ws = dynamics::Workspace::new(&model);
 /// let z = [0.0; 6];
 /// let tau = dynamics::rnea(&model, &mut ws, &z, &z, &z).to_vec();
-/// assert_eq!(tau, dynamics::gravity_torque(&model, &mut ws, &z));
+/// let g = dynamics::gravity_torque(&model, &mut ws, &z).to_vec();
+/// for (a, b) in tau.iter().zip(&g) {
+///     approx::assert_relative_eq!(a, b, epsilon = 1e-12);
+/// }
 /// assert!(tau[1] > 30.0 && tau[0].abs() < 1e-12);
 /// ```
 pub fn rnea<'w>(
@@ -129,7 +132,8 @@ pub fn rnea<'w>(
 }
 
 /// [`rnea`] by the base-frame recursion of this module's documentation, whatever the chain: the
-/// reference the local recursion is checked against. It also leaves the body poses, screw axes
+/// reference the local recursion is checked against, and what the library's own analyses call
+/// (their outputs stay bit for bit those of the golden files). It also leaves the body poses, screw axes
 /// and twists in the workspace ([`Workspace::body_poses`], [`Workspace::body_velocities`]).
 ///
 /// [`Workspace::body_poses`]: super::Workspace::body_poses
