@@ -5,7 +5,10 @@
 //! from a [`crate::Chain`]; every algorithm is a free function over it and a reusable
 //! [`Workspace`], allocation-free, in the style of Pinocchio's `Model` / `Data`. Everything is
 //! computed in the base frame from the space-frame screw axes, as the seed does with its matrix
-//! exponentials (no link frames). Units: SI (N m, N, kg, m, rad, s); twists and wrenches angular
+//! exponentials (no link frames), except the public [`rnea`] on chains of at most 8 motions, which
+//! runs the same recursion in the bodies' own frames, specialised per joint (equal to rounding;
+//! [`rnea_base_frame`] is the base-frame one, which the library's analyses call). Units: SI
+//! (N m, N, kg, m, rad, s); twists and wrenches angular
 //! first.
 //!
 //! - [`model`]: the [`Model`]: bodies, merged inertials ([`MovingBody`]), gravity.
@@ -49,6 +52,7 @@ pub mod geometric_errors;
 pub mod identify;
 pub mod inertial_errors;
 pub mod inverse;
+mod local;
 pub mod model;
 pub mod parameters;
 pub mod regressor;
@@ -60,7 +64,9 @@ mod workspace;
 pub use crba::{coriolis_matrix, forward_dynamics, mass_matrix};
 pub use model::{DEFAULT_GRAVITY, Drive, Model, MovingBody};
 pub use regressor::{regressor, regressor_parameter_names};
-pub use rnea::{gravity_torque, kinetic_energy, potential_energy, rnea, velocity_torque};
+pub use rnea::{
+    gravity_torque, kinetic_energy, potential_energy, rnea, rnea_base_frame, velocity_torque,
+};
 pub use spatial::{SpatialInertia, Wrench};
 pub use terms::{Terms, terms};
 pub use workspace::Workspace;
