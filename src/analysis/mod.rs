@@ -14,6 +14,8 @@
 //! - [`geometric`]: geometric errors at one configuration (the `geometric_errors:` section).
 //! - [`motion`]: the timing of a trajectory and the motion at its samples.
 //! - [`trajectory`]: one trajectory.
+//! - [`stream`]: a long trajectory, block by block, keeping a bounded set of samples.
+//! - [`path_stats`]: the warnings and conditioning of a path, gathered sample by sample.
 //! - [`dynamic`]: the torques and their errors (the `dynamics:` section).
 //! - [`turning`]: the turning values (extremes, eq. 58) of a quantity along a trajectory.
 
@@ -22,9 +24,11 @@ pub mod dynamic;
 pub mod geometric;
 pub mod motion;
 pub mod motion_errors;
+pub mod path_stats;
 pub mod point;
 pub mod result;
 pub mod settings;
+pub mod stream;
 pub mod trajectory;
 pub mod trajectory_errors;
 pub mod turning;
@@ -56,6 +60,20 @@ use rayon::prelude::*;
 /// println!("{}", chainacc::report::summary(&a, &cfg.name()));
 /// ```
 pub fn run(chain: &Chain, settings: &Settings) -> Result<Analysis> {
+    run_streamed(chain, settings, &|_| Ok(Box::new(stream::Discard)))
+}
+
+/// As [`run`], handing every sample of each streamed trajectory ([`stream::streams`]) to the sink
+/// that `sink(i)` makes for trajectory `i` of the settings (called only for those). The other
+/// trajectories keep every sample.
+///
+/// # Errors
+/// As [`run`], and those of the sinks.
+pub fn run_streamed(
+    chain: &Chain,
+    settings: &Settings,
+    sink: &(dyn Fn(usize) -> Result<Box<dyn stream::SampleSink>> + Sync),
+) -> Result<Analysis> {
     settings.check(chain)?;
     let points = settings
         .points
@@ -68,7 +86,14 @@ pub fn run(chain: &Chain, settings: &Settings) -> Result<Analysis> {
     let trajectories = settings
         .trajectories
         .par_iter()
-        .map(|t| trajectory::analyse_trajectory(chain, t, settings))
+        .enumerate()
+        .map(|(i, t)| {
+            if stream::streams(t, settings) {
+                stream::analyse_streamed(chain, t, settings, sink(i)?.as_mut())
+            } else {
+                trajectory::analyse_trajectory(chain, t, settings)
+            }
+        })
         .collect::<Result<Vec<_>>>()?;
     let dynamics = settings
         .dynamics
@@ -76,15 +101,29 @@ pub fn run(chain: &Chain, settings: &Settings) -> Result<Analysis> {
         .map(|d| dynamic::analyse(chain, d, &points, &trajectories))
         .transpose()?;
     Ok(Analysis {
-        chain: ChainSummary::of(chain),
-        allowed: settings.allowed.clone(),
-        allowed_rows: settings.allowed.rows().to_vec(),
-        display: settings.display,
-        methods: settings.methods.clone(),
-        joint_scale: settings.scales.clone(),
         points,
         trajectories,
-        warnings: settings::unit_warnings(chain, &settings.allowed),
         dynamics,
+        ..Analysis::head(chain, settings)
     })
+}
+
+impl Analysis {
+    /// The analysis of `chain` with `settings` before anything is computed: the chain, the
+    /// limits, the methods and display units, the settings' warnings; no point, trajectory or
+    /// dynamics yet (what a report needs to lay out its tables and CSV columns).
+    pub fn head(chain: &Chain, settings: &Settings) -> Self {
+        Analysis {
+            chain: ChainSummary::of(chain),
+            allowed: settings.allowed.clone(),
+            allowed_rows: settings.allowed.rows().to_vec(),
+            display: settings.display,
+            methods: settings.methods.clone(),
+            joint_scale: settings.scales.clone(),
+            points: Vec::new(),
+            trajectories: Vec::new(),
+            warnings: settings::unit_warnings(chain, &settings.allowed),
+            dynamics: None,
+        }
+    }
 }

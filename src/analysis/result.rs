@@ -233,6 +233,9 @@ pub struct BranchSummary {
 /// One sample of a trajectory.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Sample {
+    /// The sample's index along the whole trajectory (0 at the start): the row of the CSV, also
+    /// when only some samples are kept ([`TrajectoryAnalysis::samples_kept`]).
+    pub index: usize,
     /// Path parameter in `[0, 1]`.
     pub u: f64,
     /// Tool-point path length from the start (m).
@@ -340,7 +343,14 @@ pub struct TrajectoryAnalysis {
     pub name: String,
     /// `line`, `waypoints` or `joint_path`.
     pub kind: &'static str,
-    /// The samples, in path order.
+    /// How many samples the trajectory has (every one is a row of its CSV).
+    pub samples_total: usize,
+    /// How many of them `samples` holds: all of them, up to
+    /// [`crate::analysis::stream::KEPT_SAMPLES`]; for a longer (streamed) trajectory a bounded
+    /// set: evenly spaced samples plus those holding the extremes of every plotted quantity
+    /// ([`crate::analysis::stream`]).
+    pub samples_kept: usize,
+    /// The samples kept, in path order (each with its `index`).
     pub samples: Vec<Sample>,
     /// The largest change of one joint between consecutive samples (rad or m).
     pub largest_step: f64,
@@ -362,4 +372,14 @@ pub struct TrajectoryAnalysis {
     /// error of each joint along the path, and where.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub rate_minima: Vec<crate::analysis::trajectory_errors::RateMinimum>,
+    /// The Jacobian's conditioning over every sample (kept or not).
+    #[serde(skip)]
+    pub conditioning: crate::analysis::path_stats::PathConditioning,
+}
+
+impl TrajectoryAnalysis {
+    /// Whether `samples` holds only some of the samples (a streamed trajectory).
+    pub fn reduced(&self) -> bool {
+        self.samples_kept < self.samples_total
+    }
 }

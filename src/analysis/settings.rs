@@ -14,8 +14,11 @@ use crate::tolerance::{Allowed, Method, check_scales, mixed_units_error};
 use crate::units::DisplayUnits;
 use nalgebra::Vector3;
 
-/// The most samples one trajectory may have (keeps memory bounded).
-pub const MAX_TRAJECTORY_SAMPLES: usize = 100_000;
+/// The most samples one trajectory may have. A streamed trajectory ([`super::stream`]) keeps a
+/// bounded set of samples in memory, whatever its length; one that is not streamed (timed, with
+/// geometric errors, all branches or certification) is limited to
+/// [`super::stream::MAX_IN_MEMORY_SAMPLES`].
+pub const MAX_TRAJECTORY_SAMPLES: usize = 10_000_000;
 
 /// The most Monte Carlo samples per set of tolerances (memory: 8 bytes per sample and measure).
 pub const MAX_MONTE_CARLO_SAMPLES: usize = crate::tolerance::yield_mc::MAX_SAMPLES;
@@ -206,6 +209,17 @@ impl Settings {
         if t.samples > MAX_TRAJECTORY_SAMPLES {
             return Err(Error::InvalidInput(format!(
                 "{what}: samples must be at most {MAX_TRAJECTORY_SAMPLES}, got {}",
+                t.samples
+            )));
+        }
+        let in_memory = super::stream::MAX_IN_MEMORY_SAMPLES;
+        if t.samples > in_memory
+            && let Some(why) = super::stream::not_streamable(t, self)
+        {
+            return Err(Error::InvalidInput(format!(
+                "{what}: samples must be at most {in_memory} for {why} (every sample is kept in \
+                 memory; only untimed trajectories without geometric_errors, all_branches or \
+                 certification are streamed, up to {MAX_TRAJECTORY_SAMPLES}), got {}",
                 t.samples
             )));
         }

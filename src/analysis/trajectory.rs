@@ -2,16 +2,16 @@
 //! (the paper's Figs. 5-10), with warnings about branch switches, limits and singularities; when
 //! it is timed, the motion at every sample ([`super::motion`]).
 
-use crate::analysis::branches::{LARGE_STEP, best, every_branch};
-use crate::analysis::point::{certified, shortfall};
-use crate::analysis::result::{Sample, Shortfall, TrajectoryAnalysis};
-use crate::analysis::settings::{PathKind, Settings, TrajectorySpec};
+use crate::analysis::branches::{best, every_branch};
+use crate::analysis::point::certified;
+use crate::analysis::result::{Sample, TrajectoryAnalysis};
+use crate::analysis::settings::{Settings, TrajectorySpec};
 use crate::error::{Error, Result};
 use crate::kinematics::ik::IkSolution;
 use crate::kinematics::trajectory::{self, PathPoint, PathSpec, Waypoint};
 use crate::kinematics::{fk, jacobian, motion};
 use crate::model::Chain;
-use crate::tolerance::{self, NEAR_SINGULAR_CONDITION};
+use crate::tolerance;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -68,8 +68,9 @@ pub fn analyse_trajectory(
             })
             .unzip(),
     };
-    let mut samples =
-        samples_along(chain, &waypoints, &positions, &solutions, settings).map_err(err)?;
+    let s = trajectory::arc_length(&positions);
+    let mut samples = samples_along(chain, 0, &waypoints, &positions, &solutions, &s, settings)
+        .map_err(err)?;
     let timing = match &t.timing {
         Some(spec) => Some(
             super::motion::timed(chain, t, spec, &waypoints, &mut samples, &settings.ik)
@@ -88,40 +89,46 @@ pub fn analyse_trajectory(
         .as_ref()
         .map(|_| super::trajectory_errors::turning_values(&samples))
         .unwrap_or_default();
-    let qs: Vec<Vec<f64>> = samples.iter().map(|s| s.q.clone()).collect();
-    let largest_step = trajectory::largest_step(&qs);
-    let warnings = warnings(chain, t.kind, largest_step, &samples);
+    let mut stats = super::path_stats::PathStats::default();
+    stats.add(chain, t.kind, &samples);
+    let warnings = stats.warnings(t.kind);
     let best_branch = best(&branch_table);
     Ok(TrajectoryAnalysis {
         name: t.name.clone(),
         kind: t.kind.name(),
+        samples_total: samples.len(),
+        samples_kept: samples.len(),
         samples,
-        largest_step,
+        largest_step: stats.largest_step,
         warnings,
         branch_table,
         best_branch,
         timing,
         turning,
         rate_minima,
+        conditioning: stats.conditioning,
     })
 }
 
-/// The allowed joint errors (and certified ones) at every sample, in parallel, in path order.
-fn samples_along(
+/// The allowed joint errors (and certified ones) at every sample, in parallel, in path order:
+/// samples `first..` of a trajectory, with their path lengths `s` (m).
+pub(crate) fn samples_along(
     chain: &Chain,
+    first: usize,
     waypoints: &[Waypoint],
     positions: &[Vector3<f64>],
     solutions: &[IkSolution],
+    s: &[f64],
     settings: &Settings,
 ) -> Result<Vec<Sample>> {
-    let s = trajectory::arc_length(positions);
     let allowed = &settings.allowed;
     waypoints
         .par_iter()
         .zip(positions)
         .zip(solutions)
-        .zip(&s)
-        .map(|(((w, p), sol), &s)| {
+        .zip(s)
+        .enumerate()
+        .map(|(k, (((w, p), sol), &s))| {
             let jt = jacobian::tool(chain, &sol.q);
             let tolerances = settings
                 .methods
@@ -144,6 +151,7 @@ fn samples_along(
                 .map(|g| crate::analysis::geometric::geometric_sample(&g.model, &g.set, &sol.q))
                 .transpose()?;
             Ok(Sample {
+                index: first + k,
                 u: w.u,
                 s,
                 position: [p.x, p.y, p.z],
@@ -160,64 +168,3 @@ fn samples_along(
         .collect()
 }
 
-/// What the user should know about a sampled path: a large joint step (a possible branch switch),
-/// samples outside the joint limits, near-singular samples.
-fn warnings(chain: &Chain, kind: PathKind, largest_step: f64, samples: &[Sample]) -> Vec<String> {
-    let mut warnings = Vec::new();
-    if kind != PathKind::JointPath {
-        let short: Vec<Shortfall> = samples
-            .iter()
-            .filter_map(|s| shortfall(chain, &Vector3::from(s.position), &s.q))
-            .collect();
-        if let Some(worst) = short
-            .iter()
-            .max_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
-        {
-            warnings.push(format!(
-                "{} of {} samples only approach their target: up to {:.1e} m from it (where the \
-                 tool point cannot move along ({:.6}, {:.6}, {:.6}), base frame); the allowed \
-                 errors are those of the points reached",
-                short.len(),
-                samples.len(),
-                worst.distance_m,
-                worst.direction[0],
-                worst.direction[1],
-                worst.direction[2]
-            ));
-        }
-    }
-    if kind != PathKind::JointPath && largest_step > LARGE_STEP {
-        warnings.push(format!(
-            "a joint moves by {largest_step:.3} (rad or m) between two samples: the path may switch branch or pass near a singularity; use more samples"
-        ));
-    }
-    let outside = samples.iter().filter(|s| !s.within_limits).count();
-    if outside > 0 {
-        warnings.push(format!(
-            "{outside} of {} samples are outside the joint limits",
-            samples.len()
-        ));
-    }
-    let near_singular: Vec<usize> = samples
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| {
-            s.tolerances
-                .first()
-                .is_some_and(|t| t.conditioning.near_singular)
-        })
-        .map(|(k, _)| k)
-        .collect();
-    if let Some(&first) = near_singular.first() {
-        warnings.push(format!(
-            "NEAR SINGULAR: {} of {} samples are near a singular configuration (Jacobian condition \
-             number above {}, or rank below 3), the first is sample {first} (u = {:.4}): the allowed \
-             joint errors there stay finite, but the inverse problem is ill-conditioned",
-            near_singular.len(),
-            samples.len(),
-            NEAR_SINGULAR_CONDITION,
-            samples[first].u
-        ));
-    }
-    warnings
-}

@@ -87,13 +87,20 @@ pub(crate) fn analyze_cmd(
     }
     cfg.config.certify |= certify;
     let spinner = super::progress::Progress::spinner(quiet, "analyze");
-    let analysis = cfg.analyze()?;
+    let name = cfg.name();
+    let (chain, settings) = cfg.resolve()?;
+    // The CSV of a long trajectory is streamed into `out` while it is analysed.
+    let report::Written {
+        analysis,
+        files,
+        paths: written,
+    } = report::write_analysis(&chain, &settings, &name, &cfg.text, out).map_err(|e| match e {
+        chainacc::Error::Io { .. } => e,
+        e => cfg.error(e.to_string()),
+    })?;
     for w in &analysis.warnings {
         eprintln!("chainacc: warning: {w}");
     }
-    let name = cfg.name();
-    let files = report::output_files(&analysis, &name, &cfg.text)?;
-    let written = report::write_atomically(out, &files)?;
     drop(spinner);
     if json {
         let j = files

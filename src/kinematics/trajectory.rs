@@ -192,16 +192,43 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 /// assert_eq!(w[5].at, PathPoint::Position(Vector3::new(-0.25, 1.5, 1.5)));
 /// ```
 pub fn sample(path: &PathSpec, samples: usize) -> Result<Vec<Waypoint>> {
+    sample_range(path, samples, 0..samples)
+}
+
+/// The samples `range` of the `samples` points of [`sample`] (the same values: a long path is
+/// sampled block by block).
+///
+/// # Errors
+/// Those of [`sample`]; a range beyond `samples`.
+///
+/// # Example
+/// ```
+/// use chainacc::kinematics::trajectory::{PathSpec, sample, sample_range};
+/// use nalgebra::Vector3;
+/// let ab = PathSpec::Cartesian(vec![Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 0.0, 0.0), Vector3::new(1.0, 1.0, 0.0)]);
+/// assert_eq!(sample_range(&ab, 101, 40..70).unwrap(), sample(&ab, 101).unwrap()[40..70]);
+/// ```
+pub fn sample_range(
+    path: &PathSpec,
+    samples: usize,
+    range: std::ops::Range<usize>,
+) -> Result<Vec<Waypoint>> {
     if samples < 2 {
         return Err(Error::InvalidInput(format!(
             "samples must be at least 2, got {samples}"
         )));
     }
+    if range.end > samples {
+        return Err(Error::InvalidInput(format!(
+            "samples {}..{} of {samples}",
+            range.start, range.end
+        )));
+    }
     let geometry = PathGeometry::new(path)?;
     let total = geometry.total();
-    let mut out = Vec::with_capacity(samples);
+    let mut out = Vec::with_capacity(range.len());
     let mut seg = 0;
-    for k in 0..samples {
+    for k in range {
         let u = k as f64 / (samples - 1) as f64;
         let s = u * total;
         while seg + 2 < geometry.cumulative.len() && s > geometry.cumulative[seg + 1] {
@@ -270,19 +297,40 @@ pub fn follow(
     choice: &BranchChoice,
     options: &IkOptions,
 ) -> Result<Vec<ik::IkSolution>> {
+    follow_from(chain, targets, None, 0, choice, options)
+}
+
+/// As [`follow`], for the block of a long path that starts at sample `first`: warm-started from
+/// `prev` (the solution of sample `first - 1`), or from `choice` when `prev` is `None`. Following
+/// a path block by block gives exactly the solutions of [`follow`] on the whole path.
+///
+/// # Errors
+/// As [`follow`]; the message names the sample by its index in the whole path.
+pub fn follow_from(
+    chain: &Chain,
+    targets: &[Vector3<f64>],
+    prev: Option<&ik::IkSolution>,
+    first: usize,
+    choice: &BranchChoice,
+    options: &IkOptions,
+) -> Result<Vec<ik::IkSolution>> {
     let mut out: Vec<ik::IkSolution> = Vec::with_capacity(targets.len());
     for (k, p) in targets.iter().enumerate() {
-        let sol = match out.last() {
+        let last = out.last().or(if k == 0 { prev } else { None });
+        let sol = match last {
             None => first_solution(chain, p, choice, options),
             Some(prev) => ik::solve(chain, &Target::Position(*p), &prev.q, options),
         }
         .map_err(|e| {
             Error::InvalidInput(format!(
-                "sample {k} at ({:.6}, {:.6}, {:.6}) m: {e}",
-                p.x, p.y, p.z
+                "sample {} at ({:.6}, {:.6}, {:.6}) m: {e}",
+                first + k,
+                p.x,
+                p.y,
+                p.z
             ))
         })?;
-        let sol = match out.last() {
+        let sol = match last {
             Some(prev) => keep_continuous(chain, sol, &prev.q),
             None => sol,
         };

@@ -6,6 +6,7 @@
 //! the same values: merging shards gives the same statistics and the same bytes as computing the
 //! whole map at once.
 
+use crate::report::Staged;
 use crate::batch::map::{self, Domain, MapCell, MapSpec, MapSummary, Shard, SummaryBuilder};
 use crate::error::{Error, Result};
 use crate::model::Chain;
@@ -299,40 +300,6 @@ fn heat_map(h: &MapHeader, values: Vec<Option<f64>>) -> Option<HeatMap> {
     })
 }
 
-/// A file written under a temporary name and renamed into place by [`Staged::commit`], or
-/// removed when dropped uncommitted.
-struct Staged {
-    tmp: PathBuf,
-    path: PathBuf,
-    done: bool,
-}
-
-impl Staged {
-    fn new(dir: &Path, name: &str) -> Self {
-        Self {
-            tmp: dir.join(format!(".{name}.tmp-{}", std::process::id())),
-            path: dir.join(name),
-            done: false,
-        }
-    }
-    fn commit(mut self) -> Result<()> {
-        std::fs::rename(&self.tmp, &self.path).map_err(|source| Error::Io {
-            path: self.path.clone(),
-            source,
-        })?;
-        self.done = true;
-        Ok(())
-    }
-}
-
-impl Drop for Staged {
-    fn drop(&mut self) {
-        if !self.done {
-            let _ = std::fs::remove_file(&self.tmp);
-        }
-    }
-}
-
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
     move |source| Error::Io {
         path: path.to_path_buf(),
@@ -375,8 +342,8 @@ fn finish(
         files.push(("map.png".into(), r.png));
         files.push(("map.svg".into(), r.svg.into_bytes()));
     }
-    crate::report::write_atomically(dir, &files)?;
-    csv.commit()?;
+    // The staged CSV joins the same all-or-nothing rename.
+    crate::report::write_atomically_with(dir, &files, vec![csv])?;
     Ok(record)
 }
 
@@ -396,10 +363,10 @@ pub fn write_map(
     let range = shard.range(h.cells);
     std::fs::create_dir_all(dir).map_err(io_err(dir))?;
     let staged = Staged::new(dir, "map.csv");
-    let file = std::fs::File::create(&staged.tmp).map_err(io_err(&staged.tmp))?;
+    let file = std::fs::File::create(staged.tmp()).map_err(io_err(staged.tmp()))?;
     let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
     w.write_all(csv_header(&h).as_bytes())
-        .map_err(io_err(&staged.tmp))?;
+        .map_err(io_err(staged.tmp()))?;
     let mut col = Collector::new(&h);
     let n = chain.dof();
     let mut done = 0;
@@ -416,7 +383,7 @@ pub fn write_map(
             })
             .collect();
         for t in &texts {
-            w.write_all(t.as_bytes()).map_err(io_err(&staged.tmp))?;
+            w.write_all(t.as_bytes()).map_err(io_err(staged.tmp()))?;
         }
         for c in cells {
             col.add(c);
@@ -427,8 +394,8 @@ pub fn write_map(
     })?;
     let file = w
         .into_inner()
-        .map_err(|e| io_err(&staged.tmp)(e.into_error()))?;
-    file.sync_all().map_err(io_err(&staged.tmp))?;
+        .map_err(|e| io_err(staged.tmp())(e.into_error()))?;
+    file.sync_all().map_err(io_err(staged.tmp()))?;
     finish(dir, h, shard, range.start, range.end, col, staged)
 }
 
@@ -492,10 +459,10 @@ pub fn merge(parts: &[PathBuf], dir: &Path) -> Result<MapRecord> {
     let header = csv_header(&h);
     std::fs::create_dir_all(dir).map_err(io_err(dir))?;
     let staged = Staged::new(dir, "map.csv");
-    let file = std::fs::File::create(&staged.tmp).map_err(io_err(&staged.tmp))?;
+    let file = std::fs::File::create(staged.tmp()).map_err(io_err(staged.tmp()))?;
     let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
     w.write_all(header.as_bytes())
-        .map_err(io_err(&staged.tmp))?;
+        .map_err(io_err(staged.tmp()))?;
     let mut col = Collector::new(&h);
     let n = h.joints.len();
     for (p, r) in &records {
@@ -525,7 +492,7 @@ pub fn merge(parts: &[PathBuf], dir: &Path) -> Result<MapRecord> {
             col.add(&cell);
             w.write_all(line.as_bytes())
                 .and_then(|_| w.write_all(b"\n"))
-                .map_err(io_err(&staged.tmp))?;
+                .map_err(io_err(staged.tmp()))?;
             count += 1;
         }
         if count != r.end - r.first {
@@ -539,7 +506,7 @@ pub fn merge(parts: &[PathBuf], dir: &Path) -> Result<MapRecord> {
     }
     let file = w
         .into_inner()
-        .map_err(|e| io_err(&staged.tmp)(e.into_error()))?;
-    file.sync_all().map_err(io_err(&staged.tmp))?;
+        .map_err(|e| io_err(staged.tmp())(e.into_error()))?;
+    file.sync_all().map_err(io_err(staged.tmp()))?;
     finish(dir, h, Shard::WHOLE, 0, r0.map.cells, col, staged)
 }

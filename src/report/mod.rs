@@ -15,7 +15,9 @@
 //! - [`errors`]: the text and JSON of `errors`, `identify` and `info --dh`.
 //! - [`html`]: the HTML report.
 //! - [`geometric`]: the `geometric_errors:` tables, CSV and figure of `analyze`.
-//! - `files`: CSV, JSON and the atomic writing of every output file.
+//! - `files`: the corner CSV, the JSON and the list of every output file.
+//! - `trajectory_csv`: a trajectory's CSV, in memory or streamed.
+//! - `staging`: writing the output files all or none, streamed ones included; `write_analysis`.
 //! - [`plot`]: the figures.
 
 pub mod commands;
@@ -27,10 +29,12 @@ pub mod html;
 pub mod map;
 pub mod motion_errors;
 pub mod plot;
+mod staging;
 mod summary;
 pub mod tables;
 mod tolerance;
 pub mod torques;
+mod trajectory_csv;
 mod turning;
 
 /// The version of the JSON outputs' schema (`schema/*.schema.json`): the top-level
@@ -50,6 +54,8 @@ pub fn with_schema_version(mut v: serde_json::Value) -> serde_json::Value {
     v
 }
 
-pub use files::{corners_csv, output_files, summary_json, trajectory_csv, write_atomically};
+pub use files::{corners_csv, output_files, summary_json};
+pub use staging::{Staged, Written, write_analysis, write_atomically, write_atomically_with};
+pub use trajectory_csv::trajectory_csv;
 pub use summary::summary;
 pub use tables::{angle_decimals, length_decimals, table};

@@ -290,10 +290,13 @@ fn trajectory_summary(c: &Ctx, methods: &[Method], t: &TrajectoryAnalysis, out: 
         "\n== Trajectory {} ({}, {} samples, {} {} long) ==",
         t.name,
         t.kind,
-        t.samples.len(),
+        t.samples_total,
         c.len(last.s),
         c.lu()
     );
+    if let Some(note) = reduced_note(t) {
+        let _ = writeln!(out, "{note}");
+    }
     let _ = writeln!(
         out,
         "from {} to {} {}",
@@ -379,4 +382,20 @@ fn trajectory_summary(c: &Ctx, methods: &[Method], t: &TrajectoryAnalysis, out: 
     for w in &t.warnings {
         let _ = writeln!(out, "  warning: {w}");
     }
+}
+
+/// For a streamed trajectory, that the summary, the JSON and the figures show some samples and
+/// the CSV every one; `None` when every sample is kept.
+pub(crate) fn reduced_note(t: &TrajectoryAnalysis) -> Option<String> {
+    t.reduced().then(|| {
+        format!(
+            "note: the tables, summary.json and the figures show {} of the {} samples (evenly \
+             spaced, plus those holding the smallest and largest value of every plotted quantity \
+             in each of {} stretches of the path); {}.csv holds every sample",
+            t.samples_kept,
+            t.samples_total,
+            crate::analysis::stream::FIGURE_BUCKETS,
+            t.name
+        )
+    })
 }

@@ -37,7 +37,7 @@ pub(super) fn trajectory_section(
          figures are also <code>{name}_joints.png</code> and <code>{name}_tolerances.png</code> \
          (and .svg).</p>",
         t.kind,
-        t.samples.len(),
+        t.samples_total,
         c.len(last.s),
         c.lu(),
         c.point(first.position),
@@ -45,6 +45,9 @@ pub(super) fn trajectory_section(
         c.lu(),
         name = escape(&t.name)
     );
+    if let Some(note) = crate::report::summary::reduced_note(t) {
+        let _ = writeln!(out, "<p class=\"note\">{}</p>", escape(&note));
+    }
     for w in &t.warnings {
         let _ = writeln!(out, "<p class=\"warning\">warning: {}</p>", escape(w));
     }

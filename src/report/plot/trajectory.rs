@@ -170,7 +170,7 @@ pub fn joints_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Figure {
             "{}: joint values along the path ({}, {} samples)",
             t.name,
             t.kind,
-            t.samples.len()
+            t.samples_total
         ),
         x_label: x_label(a, t),
         width: WIDTH,

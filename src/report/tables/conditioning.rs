@@ -95,21 +95,9 @@ pub(crate) fn singular_warning(k: &Conditioning) -> Vec<String> {
 
 /// The largest Jacobian condition number along a trajectory and where; `None` without samples.
 pub(crate) fn path_conditioning_line(c: &Ctx, t: &TrajectoryAnalysis) -> Option<String> {
-    let ks: Vec<(&Conditioning, f64)> = t
-        .samples
-        .iter()
-        .filter_map(|s| s.tolerances.first().map(|m| (&m.conditioning, s.s)))
-        .collect();
-    let singular: Vec<f64> = ks
-        .iter()
-        .filter(|(k, _)| k.condition_number.is_none())
-        .map(|(_, s)| *s)
-        .collect();
-    let finite = ks
-        .iter()
-        .filter_map(|(k, s)| k.condition_number.map(|v| (v, *s)))
-        .max_by(|a, b| a.0.total_cmp(&b.0));
-    let largest = finite.map(|(v, s)| {
+    // Over every sample, also those a streamed trajectory does not keep.
+    let k = &t.conditioning;
+    let largest = k.largest.map(|(v, s)| {
         format!(
             "largest {} at s = {} {}",
             condition_text(v),
@@ -117,15 +105,15 @@ pub(crate) fn path_conditioning_line(c: &Ctx, t: &TrajectoryAnalysis) -> Option<
             c.lu()
         )
     });
-    match (singular.first(), largest) {
+    match (k.first_rank_deficient_s, largest) {
         (None, None) => None,
         (None, Some(l)) => Some(format!("Jacobian condition number along the path: {l}")),
         (Some(s), l) => Some(format!(
             "Jacobian condition number along the path: undefined (rank below 3) at {} of {} \
              samples, the first at s = {} {}{}",
-            singular.len(),
-            ks.len(),
-            c.len(*s),
+            k.rank_deficient,
+            k.samples,
+            c.len(s),
             c.lu(),
             l.map_or(String::new(), |l| format!("; elsewhere {l}"))
         )),

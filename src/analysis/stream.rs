@@ -1,0 +1,273 @@
+//! Long trajectories, streamed: the samples are computed block by block (IK warm-started from
+//! the previous sample, as [`crate::kinematics::trajectory::follow`] does on the whole path; the
+//! allowed errors of a block in parallel), each block handed to a [`SampleSink`] (the CSV writer
+//! of [`crate::report`]) in path order, and only a bounded set of samples is kept:
+//!
+//! - [`KEPT_SAMPLES`] evenly spaced samples (and the last one);
+//! - in each of [`FIGURE_BUCKETS`] equal stretches of the path, the samples holding the minimum and
+//!   the maximum of every plotted quantity (each joint value, each allowed joint error per method
+//!   and row and for all rows at once) and of the condition number, so that no narrow dip (near a
+//!   singularity) disappears from a figure and every reported extreme is a kept sample;
+//! - the samples the warnings name (the first near-singular one, ...).
+//!
+//! A trajectory of at most [`KEPT_SAMPLES`] samples is never streamed: it keeps every sample.
+//! Streaming applies to untimed trajectories without `geometric_errors:`, `all_branches` or
+//! certification (those need every sample at once); they stay limited to
+//! [`MAX_IN_MEMORY_SAMPLES`].
+
+use crate::analysis::path_stats::PathStats;
+use crate::analysis::result::{Sample, TrajectoryAnalysis};
+use crate::analysis::settings::{Settings, TrajectorySpec};
+use crate::error::{Error, Result};
+use crate::kinematics::fk;
+use crate::kinematics::ik::IkSolution;
+use crate::kinematics::trajectory::{self, PathPoint, PathSpec};
+use crate::model::Chain;
+use nalgebra::Vector3;
+
+/// The evenly spaced samples a streamed trajectory keeps (summary, JSON, HTML, figures); a
+/// trajectory of at most this many samples keeps every sample and is not streamed.
+pub const KEPT_SAMPLES: usize = 4_000;
+
+/// The stretches of a streamed trajectory in each of which the samples holding the minimum and
+/// the maximum of every plotted quantity are kept.
+pub const FIGURE_BUCKETS: usize = 500;
+
+/// The most samples of a trajectory that is not streamed (timed, with geometric errors, all
+/// branches or certification): those keep every sample in memory.
+pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
+
+/// Samples computed at once (rounded up to whole figure buckets).
+const BLOCK: usize = 1 << 15;
+
+/// Receives the samples of a streamed trajectory, block by block, in path order.
+pub trait SampleSink: Send {
+    /// The next block of samples (`block[0].index` follows the last sample received).
+    ///
+    /// # Errors
+    /// Whatever stops the stream (a file that cannot be written); the analysis stops with it.
+    fn samples(&mut self, block: &[Sample]) -> Result<()>;
+    /// Every sample was received.
+    ///
+    /// # Errors
+    /// As [`SampleSink::samples`].
+    fn finish(&mut self) -> Result<()>;
+}
+
+/// A sink that drops every sample (when only the kept samples are wanted).
+pub struct Discard;
+
+impl SampleSink for Discard {
+    fn samples(&mut self, _: &[Sample]) -> Result<()> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, untimed, without
+/// geometric errors, all branches or certification.
+pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
+    t.samples > KEPT_SAMPLES && streamable(t, settings)
+}
+
+/// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason.
+pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'static str> {
+    if t.timing.is_some() {
+        Some("a timed trajectory")
+    } else if settings.geometric.is_some() {
+        Some("a trajectory with geometric_errors")
+    } else if t.all_branches {
+        Some("a trajectory with all_branches")
+    } else if settings.certify {
+        Some("a certified trajectory")
+    } else {
+        None
+    }
+}
+
+fn streamable(t: &TrajectorySpec, settings: &Settings) -> bool {
+    not_streamable(t, settings).is_none()
+}
+
+/// Analyses trajectory `t` block by block, handing every sample to `sink` in path order, and
+/// keeps the samples listed in the [module docs](self). The kept samples, the warnings, the
+/// largest step and the conditioning equal those of
+/// [`crate::analysis::trajectory::analyse_trajectory`] on the same trajectory.
+///
+/// # Errors
+/// As [`crate::analysis::trajectory::analyse_trajectory`], and the sink's errors.
+pub fn analyse_streamed(
+    chain: &Chain,
+    t: &TrajectorySpec,
+    settings: &Settings,
+    sink: &mut dyn SampleSink,
+) -> Result<TrajectoryAnalysis> {
+    let what = format!("trajectory '{}'", t.name);
+    let err = |e: Error| Error::InvalidInput(format!("{what}: {e}"));
+    let total = t.samples;
+    let mut keeper = Keeper::new(total);
+    let block = BLOCK.div_ceil(keeper.bucket) * keeper.bucket;
+    let mut stats = PathStats::default();
+    let mut prev: Option<IkSolution> = None;
+    let mut prev_p: Option<Vector3<f64>> = None;
+    let mut s_acc = 0.0;
+    for start in (0..total).step_by(block) {
+        let range = start..(start + block).min(total);
+        let waypoints = trajectory::sample_range(&t.path, total, range).map_err(err)?;
+        let (positions, solutions): (Vec<Vector3<f64>>, Vec<IkSolution>) = match &t.path {
+            PathSpec::Cartesian(_) => {
+                let targets: Vec<Vector3<f64>> = waypoints
+                    .iter()
+                    .map(|w| match &w.at {
+                        PathPoint::Position(p) => *p,
+                        PathPoint::Joints(_) => Vector3::zeros(),
+                    })
+                    .collect();
+                let sols = trajectory::follow_from(
+                    chain,
+                    &targets,
+                    prev.as_ref(),
+                    start,
+                    &t.choice,
+                    &settings.ik,
+                )
+                .map_err(err)?;
+                (targets, sols)
+            }
+            PathSpec::Joint(_) => waypoints
+                .iter()
+                .map(|w| {
+                    let q = match &w.at {
+                        PathPoint::Joints(q) => q.clone(),
+                        PathPoint::Position(_) => Vec::new(),
+                    };
+                    (fk::tool_point(chain, &q), IkSolution::given(chain, q))
+                })
+                .unzip(),
+        };
+        // The path length as trajectory::arc_length sums it over the whole path.
+        let s: Vec<f64> = positions
+            .iter()
+            .map(|p| {
+                if let Some(pp) = prev_p {
+                    s_acc += (p - pp).norm();
+                }
+                prev_p = Some(*p);
+                s_acc
+            })
+            .collect();
+        let samples = super::trajectory::samples_along(
+            chain, start, &waypoints, &positions, &solutions, &s, settings,
+        )
+        .map_err(err)?;
+        prev = solutions.into_iter().last();
+        stats.add(chain, t.kind, &samples);
+        sink.samples(&samples)?;
+        keeper.add(start, samples, &stats.named_samples());
+    }
+    sink.finish()?;
+    let samples = keeper.kept;
+    Ok(TrajectoryAnalysis {
+        name: t.name.clone(),
+        kind: t.kind.name(),
+        samples_total: total,
+        samples_kept: samples.len(),
+        samples,
+        largest_step: stats.largest_step,
+        warnings: stats.warnings(t.kind),
+        branch_table: Vec::new(),
+        best_branch: None,
+        timing: None,
+        turning: Vec::new(),
+        rate_minima: Vec::new(),
+        conditioning: stats.conditioning,
+    })
+}
+
+/// Chooses the kept samples of a streamed trajectory, bucket by bucket.
+struct Keeper {
+    total: usize,
+    /// Samples per figure bucket.
+    bucket: usize,
+    /// Every `stride`-th sample is kept (and the last).
+    stride: usize,
+    kept: Vec<Sample>,
+}
+
+impl Keeper {
+    fn new(total: usize) -> Self {
+        Self {
+            total,
+            bucket: total.div_ceil(FIGURE_BUCKETS).max(1),
+            stride: (total.saturating_sub(1)).div_ceil(KEPT_SAMPLES - 1).max(1),
+            kept: Vec::new(),
+        }
+    }
+
+    /// Keeps what it must of `samples` (samples `start..`; `start` is a multiple of the bucket
+    /// length), `named` the indices the warnings name.
+    fn add(&mut self, start: usize, samples: Vec<Sample>, named: &[usize]) {
+        let mut keep = vec![false; samples.len()];
+        for (k, flag) in keep.iter_mut().enumerate() {
+            let i = start + k;
+            *flag = i % self.stride == 0 || i + 1 == self.total || named.contains(&i);
+        }
+        for (b, chunk) in samples.chunks(self.bucket).enumerate() {
+            for k in extremes(chunk) {
+                keep[b * self.bucket + k] = true;
+            }
+        }
+        self.kept.extend(
+            samples
+                .into_iter()
+                .zip(keep)
+                .filter(|(_, k)| *k)
+                .map(|(s, _)| s),
+        );
+    }
+}
+
+/// The plotted (and reported) quantities of a sample: joint values, allowed joint errors per
+/// method, row and all rows at once, the condition number; `None` where undefined.
+fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
+    let q = s.q.iter().map(|&v| Some(v));
+    let tol = s.tolerances.iter().flat_map(|t| {
+        t.axes
+            .iter()
+            .flat_map(|a| a.joints.iter())
+            .chain(&t.combined)
+            .map(|j| j.value())
+    });
+    let cond = s
+        .tolerances
+        .first()
+        .map(|t| t.conditioning.condition_number);
+    q.chain(tol).chain(cond)
+}
+
+/// Within `chunk`, the indices of the first minimum and the last maximum of every quantity.
+fn extremes(chunk: &[Sample]) -> Vec<usize> {
+    let Some(first) = chunk.first() else {
+        return Vec::new();
+    };
+    let m = quantities(first).count();
+    // (index, value) of the minimum and the maximum of each quantity.
+    let mut lo: Vec<Option<(usize, f64)>> = vec![None; m];
+    let mut hi: Vec<Option<(usize, f64)>> = vec![None; m];
+    for (k, s) in chunk.iter().enumerate() {
+        for (i, v) in quantities(s).enumerate().take(m) {
+            let Some(v) = v.filter(|v| !v.is_nan()) else {
+                continue;
+            };
+            if lo[i].is_none_or(|(_, l)| v < l) {
+                lo[i] = Some((k, v));
+            }
+            if hi[i].is_none_or(|(_, h)| v >= h) {
+                hi[i] = Some((k, v));
+            }
+        }
+    }
+    lo.into_iter().chain(hi).flatten().map(|(k, _)| k).collect()
+}

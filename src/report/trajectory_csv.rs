@@ -1,0 +1,329 @@
+//! The CSV of one trajectory: one row per sample, built by one function ([`row`]) whether the
+//! trajectory is held in memory ([`trajectory_csv`]) or streamed block by block ([`CsvSink`]).
+
+use super::tables::{Ctx, ctx};
+use crate::analysis::stream::SampleSink;
+use crate::analysis::{Analysis, Sample, TrajectoryAnalysis};
+use crate::error::{Error, Result};
+use crate::tolerance::JointTolerance;
+use rayon::prelude::*;
+use std::io::Write as _;
+
+/// What decides the columns of a trajectory's CSV: the display context, whether each method's
+/// whole-box and proven tolerances are there (every sample certified), whether the motion columns
+/// are (a timed trajectory).
+pub(crate) struct CsvLayout {
+    c: Ctx,
+    /// The limited rows' names, then `all`.
+    axes: Vec<&'static str>,
+    joints: Vec<String>,
+    methods: Vec<&'static str>,
+    certified: Vec<bool>,
+    timed: bool,
+}
+
+impl CsvLayout {
+    /// The layout of trajectory `t` of analysis `a`.
+    pub(crate) fn of(a: &Analysis, t: &TrajectoryAnalysis) -> Self {
+        // Whole-box and proven tolerances when the analysis certified every sample.
+        let certified = (0..a.methods.len())
+            .map(|mi| {
+                t.samples
+                    .iter()
+                    .all(|s| s.certified.get(mi).is_some_and(|c| c.is_some()))
+            })
+            .collect();
+        let timed = t.samples.iter().all(|s| s.motion.is_some());
+        Self::new(a, certified, timed)
+    }
+
+    /// The layout of a streamed trajectory of `a` (never certified nor timed: see
+    /// [`crate::analysis::stream`]); `a` needs no trajectory ([`Analysis::head`]).
+    pub(crate) fn streamed(a: &Analysis) -> Self {
+        Self::new(a, vec![false; a.methods.len()], false)
+    }
+
+    fn new(a: &Analysis, certified: Vec<bool>, timed: bool) -> Self {
+        Self {
+            c: ctx(a),
+            axes: a
+                .allowed_rows
+                .iter()
+                .map(|r| r.name())
+                .chain(["all"])
+                .collect(),
+            joints: a.chain.joints.clone(),
+            methods: a.methods.iter().map(|m| m.name()).collect(),
+            certified,
+            timed,
+        }
+    }
+
+    /// The header: path parameter, path length, tool point, joints, `within_limits`, every
+    /// per-axis tolerance, the certified ones, the condition number, and for a timed trajectory
+    /// (last) the motion columns ([`motion_header`]).
+    pub(crate) fn header(&self) -> Vec<String> {
+        let c = &self.c;
+        let n = self.joints.len();
+        let lu = c.lu();
+        let unit = |j: usize| if c.rot[j] { c.u.angle_label() } else { lu };
+        let mut h = vec![
+            "u".to_string(),
+            format!("s_{lu}"),
+            format!("x_{lu}"),
+            format!("y_{lu}"),
+            format!("z_{lu}"),
+        ];
+        h.extend((0..n).map(|j| format!("{}_{}", self.joints[j], unit(j))));
+        h.push("within_limits".into());
+        for m in &self.methods {
+            for axis in &self.axes {
+                h.extend((0..n).map(|j| format!("tol_{m}_{axis}_{}_{}", self.joints[j], unit(j))));
+            }
+        }
+        for (mi, m) in self.methods.iter().enumerate() {
+            if !self.certified[mi] {
+                continue;
+            }
+            for kind in ["wholebox", "proven"] {
+                for axis in &self.axes {
+                    h.extend(
+                        (0..n).map(|j| {
+                            format!("{kind}_{m}_{axis}_{}_{}", self.joints[j], unit(j))
+                        }),
+                    );
+                }
+            }
+        }
+        // Last, so that the columns before it keep their places; empty when undefined (rank < 3).
+        h.push("condition_number".into());
+        // A timed trajectory's motion after everything an untimed one has.
+        if self.timed {
+            h.extend(motion_header(c));
+        }
+        h
+    }
+}
+
+/// The CSV of one trajectory held in memory (every sample: a streamed trajectory's CSV is
+/// written while it is analysed, by [`super::write_analysis`]): path parameter, tool point,
+/// joints, every per-axis tolerance, the Jacobian condition number (empty where it is undefined),
+/// and for a timed trajectory (last) the time, the joint rates and accelerations and the tool's
+/// velocity and acceleration.
+///
+/// # Errors
+/// A CSV error.
+pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
+    let l = CsvLayout::of(a, t);
+    let mut out = header_bytes(&l)?;
+    rows(&l, &t.samples, &mut out)?;
+    Ok(out)
+}
+
+/// The header line.
+fn header_bytes(l: &CsvLayout) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(l.header()).map_err(csv_err)?;
+    w.into_inner()
+        .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
+}
+
+/// Appends the rows of `samples` to `out`.
+fn rows(l: &CsvLayout, samples: &[Sample], out: &mut Vec<u8>) -> Result<()> {
+    let mut w = csv::Writer::from_writer(std::mem::take(out));
+    let mut r = Vec::new();
+    for s in samples {
+        r.clear();
+        row(l, s, &mut r);
+        w.write_record(&r).map_err(csv_err)?;
+    }
+    *out = w
+        .into_inner()
+        .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))?;
+    Ok(())
+}
+
+/// The cells of one sample's row, in the order of [`CsvLayout::header`], appended to `r`.
+pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Vec<String>) {
+    let c = &l.c;
+    r.push(format!("{:.6}", s.u));
+    r.push(c.len(s.s));
+    r.extend(s.position.iter().map(|&v| c.len(v)));
+    r.extend(s.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
+    r.push(s.within_limits.to_string());
+    for tol in &s.tolerances {
+        for ax in &tol.axes {
+            r.extend(
+                ax.joints
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &v)| csv_tol(c, j, v)),
+            );
+        }
+        r.extend(
+            tol.combined
+                .iter()
+                .enumerate()
+                .map(|(j, &v)| csv_tol(c, j, v)),
+        );
+    }
+    for (mi, cert) in s.certified.iter().enumerate() {
+        let Some(cert) = cert.as_ref().filter(|_| l.certified[mi]) else {
+            continue;
+        };
+        for pick in [
+            |x: &crate::tolerance::certify::Scales| x.sampled,
+            |x: &crate::tolerance::certify::Scales| x.proven,
+        ] {
+            for scales in cert.axes.iter().chain([&cert.all]) {
+                let scale = pick(scales);
+                r.extend(cert.shape.iter().enumerate().map(|(j, &w)| {
+                    if scale.is_finite() {
+                        csv_tol(c, j, JointTolerance::Limited(scale * w))
+                    } else {
+                        String::new()
+                    }
+                }));
+            }
+        }
+    }
+    r.push(
+        s.tolerances
+            .first()
+            .and_then(|t| t.conditioning.condition_number)
+            .map_or(String::new(), |k| k.to_string()),
+    );
+    if let Some(m) = s.motion.as_ref().filter(|_| l.timed) {
+        r.extend(motion_cells(c, m));
+    }
+}
+
+/// Streams a trajectory's CSV into a file: the header first, then each block's rows, formatted
+/// in parallel (formatting costs more than computing) and appended in path order.
+pub(crate) struct CsvSink {
+    layout: CsvLayout,
+    file: std::io::BufWriter<std::fs::File>,
+    path: std::path::PathBuf,
+    /// Where the finished file goes ([`super::staging::Staged`] left with it until `finish`).
+    staged: Option<super::staging::Staged>,
+    done: std::sync::Arc<std::sync::Mutex<Vec<super::staging::Staged>>>,
+}
+
+impl CsvSink {
+    /// A sink writing to the temporary file of `staged`, which joins `done` once every sample is
+    /// written (and is removed if the stream stops before).
+    pub(crate) fn new(
+        layout: CsvLayout,
+        staged: super::staging::Staged,
+        done: std::sync::Arc<std::sync::Mutex<Vec<super::staging::Staged>>>,
+    ) -> Result<Self> {
+        let path = staged.tmp().to_path_buf();
+        let io = |source| Error::Io {
+            path: path.clone(),
+            source,
+        };
+        let f = std::fs::File::create(&path).map_err(io)?;
+        let mut file = std::io::BufWriter::with_capacity(1 << 20, f);
+        file.write_all(&header_bytes(&layout)?).map_err(io)?;
+        Ok(Self {
+            layout,
+            file,
+            path,
+            staged: Some(staged),
+            done,
+        })
+    }
+
+    fn io(&self) -> impl Fn(std::io::Error) -> Error + '_ {
+        move |source| Error::Io {
+            path: self.path.clone(),
+            source,
+        }
+    }
+}
+
+/// Rows formatted per task.
+const ROWS_PER_TASK: usize = 1024;
+
+impl SampleSink for CsvSink {
+    fn samples(&mut self, block: &[Sample]) -> Result<()> {
+        let texts = block
+            .par_chunks(ROWS_PER_TASK)
+            .map(|chunk| {
+                let mut out = Vec::with_capacity(chunk.len() * 256);
+                rows(&self.layout, chunk, &mut out)?;
+                Ok(out)
+            })
+            .collect::<Result<Vec<Vec<u8>>>>()?;
+        for t in &texts {
+            self.file.write_all(t).map_err(self.io())?;
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<()> {
+        self.file.flush().map_err(self.io())?;
+        self.file.get_ref().sync_all().map_err(self.io())?;
+        if let Some(s) = self.staged.take() {
+            self.done
+                .lock()
+                .map_err(|_| Error::InvalidInput("CSV: a writer panicked".into()))?
+                .push(s);
+        }
+        Ok(())
+    }
+}
+
+/// The motion columns of a timed trajectory: `t_s`, the joint rates `qd_<joint>_<unit>` and
+/// accelerations `qdd_...`, the tool point's velocity `vx vy vz` and the angular velocity
+/// `wx wy wz`, the tool point's acceleration `ax ay az` and the angular acceleration
+/// `alphax alphay alphaz` (base axes, display units).
+fn motion_header(c: &Ctx) -> Vec<String> {
+    let u = &c.u;
+    let mut h = vec!["t_s".to_string()];
+    for (prefix, order) in [("qd", 1), ("qdd", 2)] {
+        h.extend(
+            (0..c.n())
+                .map(|j| format!("{prefix}_{}_{}", c.names[j], u.rate_label(c.rot[j], order))),
+        );
+    }
+    for (name, unit) in [
+        ("v", u.speed_label()),
+        ("w", u.angular_speed_label()),
+        ("a", u.acceleration_label()),
+        ("alpha", u.angular_acceleration_label()),
+    ] {
+        h.extend(["x", "y", "z"].map(|axis| format!("{name}{axis}_{unit}")));
+    }
+    h
+}
+
+/// The motion cells of one sample, in the order of [`motion_header`].
+fn motion_cells(c: &Ctx, m: &crate::analysis::SampleMotion) -> Vec<String> {
+    let mut r = vec![format!("{:.6}", m.t)];
+    r.extend(
+        m.qd.iter()
+            .chain(&m.qdd)
+            .enumerate()
+            .map(|(i, &v)| c.q(i % c.n(), v)),
+    );
+    let angle = |v: f64| format!("{:.*}", super::angle_decimals(&c.u), c.u.angle(v));
+    let tool = &m.tool;
+    r.extend(tool.velocity.iter().map(|&v| c.len(v)));
+    r.extend(tool.angular_velocity.iter().map(|&v| angle(v)));
+    r.extend(tool.acceleration.iter().map(|&v| c.len(v)));
+    r.extend(tool.angular_acceleration.iter().map(|&v| angle(v)));
+    r
+}
+
+/// An unconstrained tolerance is an empty CSV cell (never inf or NaN).
+fn csv_tol(c: &Ctx, j: usize, t: JointTolerance) -> String {
+    match t {
+        JointTolerance::Limited(_) => c.tol(j, t),
+        JointTolerance::Unconstrained => String::new(),
+    }
+}
+
+fn csv_err(e: csv::Error) -> Error {
+    Error::InvalidInput(format!("CSV: {e}"))
+}
