@@ -87,8 +87,7 @@ impl PathStats {
                         }
                     }
                     Some(v) => {
-                        if c
-                            .largest
+                        if c.largest
                             .is_none_or(|(l, _)| v.total_cmp(&l) != std::cmp::Ordering::Less)
                         {
                             c.largest = Some((v, s.s));

@@ -27,18 +27,18 @@ use nalgebra::Vector3;
 
 /// The evenly spaced samples a streamed trajectory keeps (summary, JSON, HTML, figures); a
 /// trajectory of at most this many samples keeps every sample and is not streamed.
-pub const KEPT_SAMPLES: usize = 4_000;
+pub const KEPT_SAMPLES: usize = 1_000;
 
 /// The stretches of a streamed trajectory in each of which the samples holding the minimum and
 /// the maximum of every plotted quantity are kept.
-pub const FIGURE_BUCKETS: usize = 500;
+pub const FIGURE_BUCKETS: usize = 250;
 
 /// The most samples of a trajectory that is not streamed (timed, with geometric errors, all
 /// branches or certification): those keep every sample in memory.
 pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
 
 /// Samples computed at once (rounded up to whole figure buckets).
-const BLOCK: usize = 1 << 15;
+const BLOCK: usize = 1 << 13;
 
 /// Receives the samples of a streamed trajectory, block by block, in path order.
 pub trait SampleSink: Send {

@@ -69,8 +69,8 @@ pub fn analyse_trajectory(
             .unzip(),
     };
     let s = trajectory::arc_length(&positions);
-    let mut samples = samples_along(chain, 0, &waypoints, &positions, &solutions, &s, settings)
-        .map_err(err)?;
+    let mut samples =
+        samples_along(chain, 0, &waypoints, &positions, &solutions, &s, settings).map_err(err)?;
     let timing = match &t.timing {
         Some(spec) => Some(
             super::motion::timed(chain, t, spec, &waypoints, &mut samples, &settings.ik)
@@ -167,4 +167,3 @@ pub(crate) fn samples_along(
         })
         .collect()
 }
-

@@ -184,4 +184,3 @@ pub fn output_files(
     ));
     Ok(files)
 }
-

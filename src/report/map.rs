@@ -6,10 +6,10 @@
 //! the same values: merging shards gives the same statistics and the same bytes as computing the
 //! whole map at once.
 
-use crate::report::Staged;
 use crate::batch::map::{self, Domain, MapCell, MapSpec, MapSummary, Shard, SummaryBuilder};
 use crate::error::{Error, Result};
 use crate::model::Chain;
+use crate::report::Staged;
 use crate::report::plot::{HeatAxis, HeatMap};
 use crate::tolerance::JointTolerance;
 use rayon::prelude::*;

@@ -56,6 +56,6 @@ pub fn with_schema_version(mut v: serde_json::Value) -> serde_json::Value {
 
 pub use files::{corners_csv, output_files, summary_json};
 pub use staging::{Staged, Written, write_analysis, write_atomically, write_atomically_with};
-pub use trajectory_csv::trajectory_csv;
 pub use summary::summary;
 pub use tables::{angle_decimals, length_decimals, table};
+pub use trajectory_csv::trajectory_csv;

@@ -116,7 +116,11 @@ pub fn write_atomically_with(
             f.sync_all().map_err(io(&tmp))?;
         }
         // A folder in the way would make its rename fail after the others were done.
-        for fin in temps.iter().map(|(_, f)| f).chain(staged.iter().map(|s| &s.path)) {
+        for fin in temps
+            .iter()
+            .map(|(_, f)| f)
+            .chain(staged.iter().map(|s| &s.path))
+        {
             if fin.is_dir() {
                 return Err(io(fin)(std::io::ErrorKind::IsADirectory.into()));
             }
@@ -217,7 +221,8 @@ pub fn write_analysis(
         let name = format!("{}.csv", settings.trajectories[i].name);
         remove_stale_temporaries(dir, &[&name]);
         let layout = super::trajectory_csv::CsvLayout::streamed(&head);
-        let sink = super::trajectory_csv::CsvSink::new(layout, Staged::new(dir, &name), done.clone())?;
+        let sink =
+            super::trajectory_csv::CsvSink::new(layout, Staged::new(dir, &name), done.clone())?;
         Ok(Box::new(sink))
     })?;
     let mut staged = std::mem::take(

@@ -88,9 +88,7 @@ impl CsvLayout {
             for kind in ["wholebox", "proven"] {
                 for axis in &self.axes {
                     h.extend(
-                        (0..n).map(|j| {
-                            format!("{kind}_{m}_{axis}_{}_{}", self.joints[j], unit(j))
-                        }),
+                        (0..n).map(|j| format!("{kind}_{m}_{axis}_{}_{}", self.joints[j], unit(j))),
                     );
                 }
             }
@@ -116,7 +114,9 @@ impl CsvLayout {
 pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
     let l = CsvLayout::of(a, t);
     let mut out = header_bytes(&l)?;
-    rows(&l, &t.samples, &mut out)?;
+    let mut text = String::with_capacity(t.samples.len() * 256);
+    rows(&l, &t.samples, &mut text);
+    out.extend_from_slice(text.as_bytes());
     Ok(out)
 }
 
@@ -129,43 +129,72 @@ fn header_bytes(l: &CsvLayout) -> Result<Vec<u8>> {
 }
 
 /// Appends the rows of `samples` to `out`.
-fn rows(l: &CsvLayout, samples: &[Sample], out: &mut Vec<u8>) -> Result<()> {
-    let mut w = csv::Writer::from_writer(std::mem::take(out));
-    let mut r = Vec::new();
+fn rows(l: &CsvLayout, samples: &[Sample], out: &mut String) {
     for s in samples {
-        r.clear();
-        row(l, s, &mut r);
-        w.write_record(&r).map_err(csv_err)?;
+        row(l, s, &mut Cells::new(out));
+        out.push('\n');
     }
-    *out = w
-        .into_inner()
-        .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))?;
-    Ok(())
 }
 
-/// The cells of one sample's row, in the order of [`CsvLayout::header`], appended to `r`.
-pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Vec<String>) {
-    let c = &l.c;
-    r.push(format!("{:.6}", s.u));
-    r.push(c.len(s.s));
-    r.extend(s.position.iter().map(|&v| c.len(v)));
-    r.extend(s.q.iter().enumerate().map(|(j, &v)| c.q(j, v)));
-    r.push(s.within_limits.to_string());
-    for tol in &s.tolerances {
-        for ax in &tol.axes {
-            r.extend(
-                ax.joints
-                    .iter()
-                    .enumerate()
-                    .map(|(j, &v)| csv_tol(c, j, v)),
-            );
+/// The cells of one CSV row, written straight into a text: numbers, booleans and empty cells,
+/// which never need quoting (so the text equals what the `csv` crate writes).
+pub(crate) struct Cells<'a> {
+    out: &'a mut String,
+    first: bool,
+}
+
+impl<'a> Cells<'a> {
+    fn new(out: &'a mut String) -> Self {
+        Self { out, first: true }
+    }
+
+    /// The next cell.
+    pub(crate) fn put(&mut self, cell: std::fmt::Arguments) {
+        use std::fmt::Write as _;
+        if !std::mem::take(&mut self.first) {
+            self.out.push(',');
         }
-        r.extend(
-            tol.combined
-                .iter()
-                .enumerate()
-                .map(|(j, &v)| csv_tol(c, j, v)),
-        );
+        let _ = self.out.write_fmt(cell);
+    }
+}
+
+/// The cells of one sample's row, in the order of [`CsvLayout::header`] (the only place that
+/// formats a trajectory's CSV row, in memory or streamed).
+pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Cells) {
+    let u = &l.c.u;
+    let (ld, ad) = (super::length_decimals(u), super::angle_decimals(u));
+    let len = |r: &mut Cells, v: f64| r.put(format_args!("{:.*}", ld, u.length(v)));
+    // A joint value (extra = 0) or a tolerance (extra = 1) as tables::joint_text writes it.
+    let joint = |r: &mut Cells, j: usize, v: f64, extra: usize| {
+        if l.c.rot[j] {
+            r.put(format_args!("{:.*}", ad + extra, u.angle(v)))
+        } else {
+            r.put(format_args!("{:.*}", ld + extra, u.length(v)))
+        }
+    };
+    // An unconstrained tolerance is an empty cell (never inf or NaN).
+    let tol = |r: &mut Cells, j: usize, t: JointTolerance| match t {
+        JointTolerance::Limited(v) => joint(r, j, v, 1),
+        JointTolerance::Unconstrained => r.put(format_args!("")),
+    };
+    r.put(format_args!("{:.6}", s.u));
+    len(r, s.s);
+    for &v in &s.position {
+        len(r, v);
+    }
+    for (j, &v) in s.q.iter().enumerate() {
+        joint(r, j, v, 0);
+    }
+    r.put(format_args!("{}", s.within_limits));
+    for t in &s.tolerances {
+        for ax in &t.axes {
+            for (j, &v) in ax.joints.iter().enumerate() {
+                tol(r, j, v);
+            }
+        }
+        for (j, &v) in t.combined.iter().enumerate() {
+            tol(r, j, v);
+        }
     }
     for (mi, cert) in s.certified.iter().enumerate() {
         let Some(cert) = cert.as_ref().filter(|_| l.certified[mi]) else {
@@ -177,24 +206,45 @@ pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Vec<String>) {
         ] {
             for scales in cert.axes.iter().chain([&cert.all]) {
                 let scale = pick(scales);
-                r.extend(cert.shape.iter().enumerate().map(|(j, &w)| {
+                for (j, &w) in cert.shape.iter().enumerate() {
                     if scale.is_finite() {
-                        csv_tol(c, j, JointTolerance::Limited(scale * w))
+                        tol(r, j, JointTolerance::Limited(scale * w));
                     } else {
-                        String::new()
+                        r.put(format_args!(""));
                     }
-                }));
+                }
             }
         }
     }
-    r.push(
-        s.tolerances
-            .first()
-            .and_then(|t| t.conditioning.condition_number)
-            .map_or(String::new(), |k| k.to_string()),
-    );
+    // Empty where the condition number is undefined (rank < 3).
+    match s
+        .tolerances
+        .first()
+        .and_then(|t| t.conditioning.condition_number)
+    {
+        Some(k) => r.put(format_args!("{k}")),
+        None => r.put(format_args!("")),
+    }
     if let Some(m) = s.motion.as_ref().filter(|_| l.timed) {
-        r.extend(motion_cells(c, m));
+        // The motion cells, in the order of motion_header.
+        r.put(format_args!("{:.6}", m.t));
+        for (i, &v) in m.qd.iter().chain(&m.qdd).enumerate() {
+            joint(r, i % l.joints.len(), v, 0);
+        }
+        let angle = |r: &mut Cells, v: f64| r.put(format_args!("{:.*}", ad, u.angle(v)));
+        let tool = &m.tool;
+        for &v in &tool.velocity {
+            len(r, v);
+        }
+        for &v in &tool.angular_velocity {
+            angle(r, v);
+        }
+        for &v in &tool.acceleration {
+            len(r, v);
+        }
+        for &v in &tool.angular_acceleration {
+            angle(r, v);
+        }
     }
 }
 
@@ -247,16 +297,16 @@ const ROWS_PER_TASK: usize = 1024;
 
 impl SampleSink for CsvSink {
     fn samples(&mut self, block: &[Sample]) -> Result<()> {
-        let texts = block
+        let texts: Vec<String> = block
             .par_chunks(ROWS_PER_TASK)
             .map(|chunk| {
-                let mut out = Vec::with_capacity(chunk.len() * 256);
-                rows(&self.layout, chunk, &mut out)?;
-                Ok(out)
+                let mut out = String::with_capacity(chunk.len() * 256);
+                rows(&self.layout, chunk, &mut out);
+                out
             })
-            .collect::<Result<Vec<Vec<u8>>>>()?;
+            .collect();
         for t in &texts {
-            self.file.write_all(t).map_err(self.io())?;
+            self.file.write_all(t.as_bytes()).map_err(self.io())?;
         }
         Ok(())
     }
@@ -296,32 +346,6 @@ fn motion_header(c: &Ctx) -> Vec<String> {
         h.extend(["x", "y", "z"].map(|axis| format!("{name}{axis}_{unit}")));
     }
     h
-}
-
-/// The motion cells of one sample, in the order of [`motion_header`].
-fn motion_cells(c: &Ctx, m: &crate::analysis::SampleMotion) -> Vec<String> {
-    let mut r = vec![format!("{:.6}", m.t)];
-    r.extend(
-        m.qd.iter()
-            .chain(&m.qdd)
-            .enumerate()
-            .map(|(i, &v)| c.q(i % c.n(), v)),
-    );
-    let angle = |v: f64| format!("{:.*}", super::angle_decimals(&c.u), c.u.angle(v));
-    let tool = &m.tool;
-    r.extend(tool.velocity.iter().map(|&v| c.len(v)));
-    r.extend(tool.angular_velocity.iter().map(|&v| angle(v)));
-    r.extend(tool.acceleration.iter().map(|&v| c.len(v)));
-    r.extend(tool.angular_acceleration.iter().map(|&v| angle(v)));
-    r
-}
-
-/// An unconstrained tolerance is an empty CSV cell (never inf or NaN).
-fn csv_tol(c: &Ctx, j: usize, t: JointTolerance) -> String {
-    match t {
-        JointTolerance::Limited(_) => c.tol(j, t),
-        JointTolerance::Unconstrained => String::new(),
-    }
 }
 
 fn csv_err(e: csv::Error) -> Error {

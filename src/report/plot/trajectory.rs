@@ -168,9 +168,7 @@ pub fn joints_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Figure {
     Figure {
         title: format!(
             "{}: joint values along the path ({}, {} samples)",
-            t.name,
-            t.kind,
-            t.samples_total
+            t.name, t.kind, t.samples_total
         ),
         x_label: x_label(a, t),
         width: WIDTH,
