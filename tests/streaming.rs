@@ -136,7 +136,10 @@ fn streamed_csv_equals_the_in_memory_one_and_the_kept_samples_hold_the_minima() 
         .len();
     // (deeper indentation in the document than alone: at most three times as long)
     assert!(json.len() < 3 * streamed.samples_kept * per_sample + 1_000_000);
-    assert!(json.len() * 20 < SAMPLES * per_sample, "not bounded by the kept samples");
+    assert!(
+        json.len() * 20 < SAMPLES * per_sample,
+        "not bounded by the kept samples"
+    );
     // Every file of the folder is final: none is left under a temporary name.
     for e in std::fs::read_dir(dir.path()).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
