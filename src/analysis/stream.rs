@@ -212,7 +212,7 @@ impl Keeper {
         let mut keep = vec![false; samples.len()];
         for (k, flag) in keep.iter_mut().enumerate() {
             let i = start + k;
-            *flag = i % self.stride == 0 || i + 1 == self.total || named.contains(&i);
+            *flag = i.is_multiple_of(self.stride) || i + 1 == self.total || named.contains(&i);
         }
         for (b, chunk) in samples.chunks(self.bucket).enumerate() {
             for k in extremes(chunk) {
