@@ -159,6 +159,7 @@ fn a_failure_in_the_middle_of_the_stream_leaves_no_file() {
     ));
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("AB.csv"), "old\n").unwrap();
+    let fresh = dir.path().join("new");
     let msg = match report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()) {
         Ok(_) => panic!("the analysis should fail"),
         Err(e) => e.to_string(),
@@ -180,6 +181,9 @@ fn a_failure_in_the_middle_of_the_stream_leaves_no_file() {
         .collect();
     assert_eq!(names, ["AB.csv"], "only the old file is left");
     assert_eq!(std::fs::read(dir.path().join("AB.csv")).unwrap(), b"old\n");
+    // Into a folder that does not exist yet: it is not left behind.
+    assert!(report::write_analysis(&chain, &settings, "x", &cfg.text, &fresh).is_err());
+    assert!(!fresh.exists(), "a failed analysis left its output folder");
 }
 
 #[test]

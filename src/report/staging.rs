@@ -211,19 +211,31 @@ pub fn write_analysis(
     config_text: &str,
     dir: &Path,
 ) -> Result<Written> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    // The folder is made only when a file is written: a failed analysis leaves no new folder.
+    let existed = dir.exists();
     let head = Analysis::head(chain, settings);
     let done: Arc<Mutex<Vec<Staged>>> = Arc::default();
     let analysis = analysis::run_streamed(chain, settings, &|i| {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
         let name = format!("{}.csv", settings.trajectories[i].name);
         remove_stale_temporaries(dir, &[&name]);
         let layout = super::trajectory_csv::CsvLayout::streamed(&head);
         let sink =
             super::trajectory_csv::CsvSink::new(layout, Staged::new(dir, &name), done.clone())?;
         Ok(Box::new(sink))
+    })
+    .inspect_err(|_| {
+        // The finished streams' temporary files first.
+        if let Ok(mut d) = done.lock() {
+            d.clear();
+        }
+        if !existed {
+            // Only an empty folder is removed (the streamed files are gone by now).
+            let _ = std::fs::remove_dir(dir);
+        }
     })?;
     let mut staged = std::mem::take(
         &mut *done
