@@ -110,62 +110,47 @@ pub fn analyse_streamed(
     let mut keeper = Keeper::new(total);
     let block = BLOCK.div_ceil(keeper.bucket) * keeper.bucket;
     let mut stats = PathStats::default();
-    let mut prev: Option<IkSolution> = None;
     let mut prev_p: Option<Vector3<f64>> = None;
     let mut s_acc = 0.0;
+    // The IK of block b + 1 (sequential: each sample is warm-started from the one before) runs
+    // beside the allowed errors, the CSV rows and the kept samples of block b.
+    let mut next = Some(block_ik(chain, t, settings, 0, block, None).map_err(err)?);
     for start in (0..total).step_by(block) {
-        let range = start..(start + block).min(total);
-        let waypoints = trajectory::sample_range(&t.path, total, range).map_err(err)?;
-        let (positions, solutions): (Vec<Vector3<f64>>, Vec<IkSolution>) = match &t.path {
-            PathSpec::Cartesian(_) => {
-                let targets: Vec<Vector3<f64>> = waypoints
+        let Some((waypoints, positions, solutions)) = next.take() else {
+            break;
+        };
+        let following = start + block;
+        let last = solutions.last().cloned();
+        let (ik, done) = rayon::join(
+            || {
+                (following < total)
+                    .then(|| block_ik(chain, t, settings, following, block, last.as_ref()))
+            },
+            || -> Result<()> {
+                // The path length as trajectory::arc_length sums it over the whole path.
+                let s: Vec<f64> = positions
                     .iter()
-                    .map(|w| match &w.at {
-                        PathPoint::Position(p) => *p,
-                        PathPoint::Joints(_) => Vector3::zeros(),
+                    .map(|p| {
+                        if let Some(pp) = prev_p {
+                            s_acc += (p - pp).norm();
+                        }
+                        prev_p = Some(*p);
+                        s_acc
                     })
                     .collect();
-                let sols = trajectory::follow_from(
-                    chain,
-                    &targets,
-                    prev.as_ref(),
-                    start,
-                    &t.choice,
-                    &settings.ik,
+                let samples = super::trajectory::samples_along(
+                    chain, start, &waypoints, &positions, &solutions, &s, settings,
                 )
                 .map_err(err)?;
-                (targets, sols)
-            }
-            PathSpec::Joint(_) => waypoints
-                .iter()
-                .map(|w| {
-                    let q = match &w.at {
-                        PathPoint::Joints(q) => q.clone(),
-                        PathPoint::Position(_) => Vec::new(),
-                    };
-                    (fk::tool_point(chain, &q), IkSolution::given(chain, q))
-                })
-                .unzip(),
-        };
-        // The path length as trajectory::arc_length sums it over the whole path.
-        let s: Vec<f64> = positions
-            .iter()
-            .map(|p| {
-                if let Some(pp) = prev_p {
-                    s_acc += (p - pp).norm();
-                }
-                prev_p = Some(*p);
-                s_acc
-            })
-            .collect();
-        let samples = super::trajectory::samples_along(
-            chain, start, &waypoints, &positions, &solutions, &s, settings,
-        )
-        .map_err(err)?;
-        prev = solutions.into_iter().last();
-        stats.add(chain, t.kind, &samples);
-        sink.samples(&samples)?;
-        keeper.add(start, samples, &stats.named_samples());
+                stats.add(chain, t.kind, &samples);
+                sink.samples(&samples)?;
+                keeper.add(start, samples, &stats.named_samples());
+                Ok(())
+            },
+        );
+        // Block b's errors first, as a sequential run meets them.
+        done?;
+        next = ik.transpose().map_err(err)?;
     }
     sink.finish()?;
     let samples = keeper.kept;
@@ -184,6 +169,54 @@ pub fn analyse_streamed(
         rate_minima: Vec::new(),
         conditioning: stats.conditioning,
     })
+}
+
+/// A block's waypoints, tool points and joint values.
+type BlockIk = (
+    Vec<trajectory::Waypoint>,
+    Vec<Vector3<f64>>,
+    Vec<IkSolution>,
+);
+
+/// The waypoints of samples `start..start + block` of `t` (clipped to the path), their tool
+/// points and joint values: IK warm-started from `prev` (the sample before `start`) along a
+/// Cartesian path, the given joint values along a joint-space one.
+fn block_ik(
+    chain: &Chain,
+    t: &TrajectorySpec,
+    settings: &Settings,
+    start: usize,
+    block: usize,
+    prev: Option<&IkSolution>,
+) -> Result<BlockIk> {
+    let total = t.samples;
+    let range = start..(start + block).min(total);
+    let waypoints = trajectory::sample_range(&t.path, total, range)?;
+    let (positions, solutions) = match &t.path {
+        PathSpec::Cartesian(_) => {
+            let targets: Vec<Vector3<f64>> = waypoints
+                .iter()
+                .map(|w| match &w.at {
+                    PathPoint::Position(p) => *p,
+                    PathPoint::Joints(_) => Vector3::zeros(),
+                })
+                .collect();
+            let sols =
+                trajectory::follow_from(chain, &targets, prev, start, &t.choice, &settings.ik)?;
+            (targets, sols)
+        }
+        PathSpec::Joint(_) => waypoints
+            .iter()
+            .map(|w| {
+                let q = match &w.at {
+                    PathPoint::Joints(q) => q.clone(),
+                    PathPoint::Position(_) => Vec::new(),
+                };
+                (fk::tool_point(chain, &q), IkSolution::given(chain, q))
+            })
+            .unzip(),
+    };
+    Ok((waypoints, positions, solutions))
 }
 
 /// Chooses the kept samples of a streamed trajectory, bucket by bucket.

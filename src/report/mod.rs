@@ -16,7 +16,7 @@
 //! - [`html`]: the HTML report.
 //! - [`geometric`]: the `geometric_errors:` tables, CSV and figure of `analyze`.
 //! - `files`: the corner CSV, the JSON and the list of every output file.
-//! - `trajectory_csv`: a trajectory's CSV, in memory or streamed.
+//! - `trajectory_csv`: a trajectory's CSV, in memory or streamed; `fixed`: its numbers' text.
 //! - `staging`: writing the output files all or none, streamed ones included; `write_analysis`.
 //! - [`plot`]: the figures.
 
@@ -24,6 +24,7 @@ pub mod commands;
 pub mod dynamics;
 pub mod errors;
 mod files;
+mod fixed;
 pub mod geometric;
 pub mod html;
 pub mod map;

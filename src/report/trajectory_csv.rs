@@ -156,6 +156,14 @@ impl<'a> Cells<'a> {
         }
         let _ = self.out.write_fmt(cell);
     }
+
+    /// The next cell: `v` with `decimals` digits after the point (as `{:.decimals$}` writes it).
+    pub(crate) fn fixed(&mut self, v: f64, decimals: usize) {
+        if !std::mem::take(&mut self.first) {
+            self.out.push(',');
+        }
+        super::fixed::push_fixed(self.out, v, decimals);
+    }
 }
 
 /// The cells of one sample's row, in the order of [`CsvLayout::header`] (the only place that
@@ -163,13 +171,13 @@ impl<'a> Cells<'a> {
 pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Cells) {
     let u = &l.c.u;
     let (ld, ad) = (super::length_decimals(u), super::angle_decimals(u));
-    let len = |r: &mut Cells, v: f64| r.put(format_args!("{:.*}", ld, u.length(v)));
+    let len = |r: &mut Cells, v: f64| r.fixed(u.length(v), ld);
     // A joint value (extra = 0) or a tolerance (extra = 1) as tables::joint_text writes it.
     let joint = |r: &mut Cells, j: usize, v: f64, extra: usize| {
         if l.c.rot[j] {
-            r.put(format_args!("{:.*}", ad + extra, u.angle(v)))
+            r.fixed(u.angle(v), ad + extra)
         } else {
-            r.put(format_args!("{:.*}", ld + extra, u.length(v)))
+            r.fixed(u.length(v), ld + extra)
         }
     };
     // An unconstrained tolerance is an empty cell (never inf or NaN).
@@ -177,7 +185,7 @@ pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Cells) {
         JointTolerance::Limited(v) => joint(r, j, v, 1),
         JointTolerance::Unconstrained => r.put(format_args!("")),
     };
-    r.put(format_args!("{:.6}", s.u));
+    r.fixed(s.u, 6);
     len(r, s.s);
     for &v in &s.position {
         len(r, v);
@@ -227,11 +235,11 @@ pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Cells) {
     }
     if let Some(m) = s.motion.as_ref().filter(|_| l.timed) {
         // The motion cells, in the order of motion_header.
-        r.put(format_args!("{:.6}", m.t));
+        r.fixed(m.t, 6);
         for (i, &v) in m.qd.iter().chain(&m.qdd).enumerate() {
             joint(r, i % l.joints.len(), v, 0);
         }
-        let angle = |r: &mut Cells, v: f64| r.put(format_args!("{:.*}", ad, u.angle(v)));
+        let angle = |r: &mut Cells, v: f64| r.fixed(u.angle(v), ad);
         let tool = &m.tool;
         for &v in &tool.velocity {
             len(r, v);

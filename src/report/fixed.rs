@@ -1,0 +1,197 @@
+//! Fixed-point text of numbers, fast: [`push_fixed`] appends `v` with `d` digits after the point,
+//! byte for byte what `format!("{v:.d$}")` writes, in a fraction of its time (the CSV of a long
+//! trajectory or a map is mostly such numbers).
+//!
+//! The value `v = m 2^e` (`m` the 53-bit significand) is scaled exactly in integers,
+//! `m 10^d 2^e`, and rounded to the nearest integer, ties to even, as the standard library's
+//! exact formatting rounds the exact binary value. Values it cannot scale within 64 bits
+//! (`|v| 10^d >= 2^64`), more than 18 digits, infinities and NaN go to the standard library.
+
+use std::fmt::Write as _;
+
+/// `10^d` for `d` in `0..=18`.
+const POW10: [u64; 19] = {
+    let mut p = [1u64; 19];
+    let mut i = 1;
+    while i < 19 {
+        p[i] = p[i - 1] * 10;
+        i += 1;
+    }
+    p
+};
+
+/// Appends `v` to `out` with `decimals` digits after the decimal point, exactly as
+/// `write!(out, "{:.*}", decimals, v)` does (a `-` for negative values, `-0.0` included).
+pub(crate) fn push_fixed(out: &mut String, v: f64, decimals: usize) {
+    match scaled(v, decimals) {
+        Some(q) => push_scaled(out, v.is_sign_negative(), q, decimals),
+        None => {
+            let _ = write!(out, "{v:.decimals$}");
+        }
+    }
+}
+
+/// `round(|v| 10^decimals)` (ties to even) when it fits in 64 bits and `v` is finite.
+fn scaled(v: f64, decimals: usize) -> Option<u64> {
+    if !v.is_finite() || decimals >= POW10.len() {
+        return None;
+    }
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1u64 << 52) - 1);
+    let (m, e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1u64 << 52), biased - 1075)
+    };
+    // m 10^d < 2^53 10^18 < 2^113: exact in 128 bits.
+    let num = u128::from(m) * u128::from(POW10[decimals]);
+    let q = if e >= 0 {
+        // |v| >= 2^52: an integer; only small shifts fit.
+        if e > 10 {
+            return None;
+        }
+        num << e
+    } else {
+        let k = e.unsigned_abs();
+        if k >= 114 {
+            // num < 2^113 <= 2^(k-1): below one half, rounds to zero.
+            0
+        } else {
+            let q = num >> k;
+            let rem = num - (q << k);
+            let half = 1u128 << (k - 1);
+            if rem > half || (rem == half && q & 1 == 1) {
+                q + 1
+            } else {
+                q
+            }
+        }
+    };
+    u64::try_from(q).ok()
+}
+
+/// Appends `-`(if `negative`) `q / 10^d` `.` `q % 10^d` (zero-padded to `d` digits).
+fn push_scaled(out: &mut String, negative: bool, q: u64, decimals: usize) {
+    // 20 digits of a u64, a point and a sign.
+    let mut buf = [0u8; 24];
+    let mut at = buf.len();
+    let mut rest = q;
+    let mut digits = 0;
+    loop {
+        at -= 1;
+        buf[at] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        digits += 1;
+        if digits == decimals {
+            at -= 1;
+            buf[at] = b'.';
+        }
+        // At least one digit before the point.
+        if rest == 0 && digits > decimals {
+            break;
+        }
+    }
+    if negative {
+        at -= 1;
+        buf[at] = b'-';
+    }
+    // Only ASCII digits, '.' and '-'.
+    out.push_str(std::str::from_utf8(&buf[at..]).unwrap_or_default());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn fixed(v: f64, d: usize) -> String {
+        let mut s = String::new();
+        push_fixed(&mut s, v, d);
+        s
+    }
+
+    fn check(v: f64, d: usize) {
+        assert_eq!(
+            fixed(v, d),
+            format!("{v:.d$}"),
+            "v = {v:e} ({:#x}), d = {d}",
+            v.to_bits()
+        );
+    }
+
+    #[test]
+    fn equals_the_standard_library_on_edge_cases() {
+        let values = [
+            0.0,
+            -0.0,
+            0.5,
+            1.5,
+            2.5,
+            -2.5,
+            0.125,
+            0.375,
+            1e-7,
+            -1e-7,
+            0.0005,
+            0.00049999999999999,
+            9.9999995,
+            0.9999999,
+            -0.9999996,
+            123456.5,
+            1e15,
+            4503599627370496.0,
+            9007199254740993.0,
+            1.8e19,
+            1e300,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            std::f64::consts::PI,
+            -std::f64::consts::E,
+        ];
+        for v in values {
+            for d in 0..=20 {
+                check(v, d);
+            }
+        }
+    }
+
+    #[test]
+    fn equals_the_standard_library_on_exact_ties() {
+        // k / 2^j with few bits: exact decimal ties at some number of digits.
+        for j in 1..12 {
+            for k in 0..300_i32 {
+                let v = f64::from(2 * k + 1) / f64::from(1 << j);
+                for d in 0..8 {
+                    check(v, d);
+                    check(-v, d);
+                }
+            }
+        }
+        // Decimal-looking values, near the rounding boundary in binary.
+        for i in 0..100_000_i32 {
+            let v = f64::from(i) * 0.0005;
+            for d in [3, 4, 6] {
+                check(v, d);
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+        #[test]
+        fn equals_the_standard_library_on_random_bits(bits in any::<u64>(), d in 0usize..12) {
+            let v = f64::from_bits(bits);
+            prop_assert_eq!(fixed(v, d), format!("{v:.d$}"));
+        }
+
+        #[test]
+        fn equals_the_standard_library_on_random_values(v in -1e7f64..1e7, d in 0usize..10) {
+            prop_assert_eq!(fixed(v, d), format!("{v:.d$}"));
+        }
+    }
+}
