@@ -478,12 +478,22 @@ fn turning_values_are_marked_where_they_occur() {
             );
         }
 
-        // The pose-error figure: the worst-case bounds |d| and |delta|, on their curve.
-        let expected: Vec<(bool, usize)> = ["worst |d|", "worst |delta|"]
-            .iter()
-            .flat_map(|q| extremes(turning, q).unwrap())
-            .map(|x| (x.0, x.1))
-            .collect();
+        // The pose-error figure: the worst-case bounds |d| and |delta|, then the signed
+        // components dx .. drz, each on its curve.
+        let expected: Vec<(bool, usize)> = [
+            "worst |d|",
+            "worst |delta|",
+            "dx",
+            "dy",
+            "dz",
+            "drx",
+            "dry",
+            "drz",
+        ]
+        .iter()
+        .flat_map(|q| extremes(turning, q).unwrap())
+        .map(|x| (x.0, x.1))
+        .collect();
         let stem = format!("{name}_pose_error");
         let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
         check_markers(&stem, &svg, &expected, samples);

@@ -14,7 +14,7 @@ use crate::units::AngleUnit;
 use std::fmt::Write as _;
 
 /// The height of a trajectory's pose-error figure (px; the width is [`WIDTH`]).
-pub const POSE_ERROR_HEIGHT: u32 = super::plot::JOINTS_HEIGHT + 250;
+pub const POSE_ERROR_HEIGHT: u32 = 2 * super::plot::JOINTS_HEIGHT + 250;
 
 /// The height of a point's Pareto figure (px).
 pub const CONTRIBUTIONS_HEIGHT: u32 = super::plot::JOINTS_HEIGHT + 350;
@@ -134,8 +134,10 @@ pub fn trajectory_csv(t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
         .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
 }
 
-/// The pose-error bound along a trajectory: `|d|` and `|delta|`, worst case, 3 sigma and exact,
-/// against the path length; `None` without geometric errors.
+/// The pose error along a trajectory against the path length: the bounds `|d|` and `|delta|`
+/// (worst case, 3 sigma and exact), then the signed first-order components `dx .. drz` of the
+/// given values ([`component_panel`]), each with its turning values (eq. 58) marked; `None`
+/// without geometric errors.
 pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure> {
     if t.samples.iter().all(|s| s.geometric.is_none()) {
         return None;
@@ -234,8 +236,79 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
         width: WIDTH,
         height: POSE_ERROR_HEIGHT,
         columns: 1,
-        panels: vec![panel(0), panel(1)],
+        panels: vec![
+            panel(0),
+            panel(1),
+            component_panel(a, t, 0),
+            component_panel(a, t, 1),
+        ],
     })
+}
+
+/// The signed first-order pose error of the given values along the path (eq. 14's `d` and
+/// `delta`, base axes): its x, y, z components (`k` = 0: position in mm, `k` = 1: orientation in
+/// the display angle unit) with their turning values (eq. 58) marked.
+fn component_panel(a: &Analysis, t: &TrajectoryAnalysis, k: usize) -> Panel {
+    let (unit, f) = if k == 0 {
+        ("mm".to_string(), 1e3)
+    } else if a.display.angle == AngleUnit::Deg {
+        ("deg".to_string(), 180.0 / std::f64::consts::PI)
+    } else {
+        ("mrad".to_string(), 1e3)
+    };
+    let prefix = ["d", "dr"][k];
+    let axes = ["x", "y", "z"];
+    Panel {
+        title: if k == 0 {
+            "position error d (first order, the given values)"
+        } else {
+            "orientation error delta (first order, the given values)"
+        }
+        .into(),
+        y_label: format!("[{unit}]"),
+        y2_label: None,
+        y_from_zero: false,
+        note: None,
+        markers: axes
+            .iter()
+            .enumerate()
+            .flat_map(|(i, axis)| {
+                let name = format!("{prefix}{axis}");
+                t.turning
+                    .iter()
+                    .filter(move |r| r.name == name)
+                    .flat_map(move |r| {
+                        turning_markers(
+                            r,
+                            joint_color(i),
+                            |s| a.display.length(t.samples[s].s),
+                            |v| v * f,
+                        )
+                    })
+            })
+            .collect(),
+        series: axes
+            .iter()
+            .enumerate()
+            .map(|(i, axis)| Series {
+                // "x" in both panels: one legend entry per axis.
+                name: (*axis).to_string(),
+                color: joint_color(i),
+                dash: Dash::Solid,
+                right_axis: false,
+                points: t
+                    .samples
+                    .iter()
+                    .map(|s| {
+                        (
+                            a.display.length(s.s),
+                            s.geometric.as_ref().map(|g| g.linear.0[3 * k + i] * f),
+                        )
+                    })
+                    .collect(),
+            })
+            .collect(),
+    }
 }
 
 /// The most parameters a Pareto figure shows.
