@@ -19,9 +19,8 @@ use crate::analysis::path_stats::PathStats;
 use crate::analysis::result::{Sample, TrajectoryAnalysis};
 use crate::analysis::settings::{Settings, TrajectorySpec};
 use crate::error::{Error, Result};
-use crate::kinematics::fk;
 use crate::kinematics::ik::IkSolution;
-use crate::kinematics::trajectory::{self, PathPoint, PathSpec};
+use crate::kinematics::trajectory::{self, PathSpec};
 use crate::model::Chain;
 use nalgebra::Vector3;
 
@@ -194,27 +193,12 @@ fn block_ik(
     let waypoints = trajectory::sample_range(&t.path, total, range)?;
     let (positions, solutions) = match &t.path {
         PathSpec::Cartesian(_) => {
-            let targets: Vec<Vector3<f64>> = waypoints
-                .iter()
-                .map(|w| match &w.at {
-                    PathPoint::Position(p) => *p,
-                    PathPoint::Joints(_) => Vector3::zeros(),
-                })
-                .collect();
+            let targets = super::trajectory::targets_of(&waypoints);
             let sols =
                 trajectory::follow_from(chain, &targets, prev, start, &t.choice, &settings.ik)?;
             (targets, sols)
         }
-        PathSpec::Joint(_) => waypoints
-            .iter()
-            .map(|w| {
-                let q = match &w.at {
-                    PathPoint::Joints(q) => q.clone(),
-                    PathPoint::Position(_) => Vec::new(),
-                };
-                (fk::tool_point(chain, &q), IkSolution::given(chain, q))
-            })
-            .unzip(),
+        PathSpec::Joint(_) => super::trajectory::given_joints(chain, &waypoints),
     };
     Ok((waypoints, positions, solutions))
 }

@@ -32,13 +32,7 @@ pub fn analyse_trajectory(
     let mut branch_table = Vec::new();
     let (positions, solutions): (Vec<Vector3<f64>>, Vec<IkSolution>) = match &t.path {
         PathSpec::Cartesian(_) => {
-            let targets: Vec<Vector3<f64>> = waypoints
-                .iter()
-                .map(|w| match &w.at {
-                    PathPoint::Position(p) => *p,
-                    PathPoint::Joints(_) => Vector3::zeros(),
-                })
-                .collect();
+            let targets = targets_of(&waypoints);
             let sols = if t.timing.is_some() && motion::uses_minimum_norm(chain) {
                 // Timed, redundant: the path whose joint rates are the minimum-norm ones.
                 super::motion::minimum_norm_solutions(
@@ -57,16 +51,7 @@ pub fn analyse_trajectory(
             }
             (targets, sols)
         }
-        PathSpec::Joint(_) => waypoints
-            .iter()
-            .map(|w| {
-                let q = match &w.at {
-                    PathPoint::Joints(q) => q.clone(),
-                    PathPoint::Position(_) => Vec::new(),
-                };
-                (fk::tool_point(chain, &q), IkSolution::given(chain, q))
-            })
-            .unzip(),
+        PathSpec::Joint(_) => given_joints(chain, &waypoints),
     };
     let s = trajectory::arc_length(&positions);
     let mut samples =
@@ -108,6 +93,34 @@ pub fn analyse_trajectory(
         rate_minima,
         conditioning: stats.conditioning,
     })
+}
+
+/// The tool-point targets of a Cartesian path's waypoints.
+pub(crate) fn targets_of(waypoints: &[trajectory::Waypoint]) -> Vec<Vector3<f64>> {
+    waypoints
+        .iter()
+        .map(|w| match &w.at {
+            PathPoint::Position(p) => *p,
+            PathPoint::Joints(_) => Vector3::zeros(),
+        })
+        .collect()
+}
+
+/// The tool points and the given joint values of a joint-space path's waypoints.
+pub(crate) fn given_joints(
+    chain: &Chain,
+    waypoints: &[trajectory::Waypoint],
+) -> (Vec<Vector3<f64>>, Vec<IkSolution>) {
+    waypoints
+        .iter()
+        .map(|w| {
+            let q = match &w.at {
+                PathPoint::Joints(q) => q.clone(),
+                PathPoint::Position(_) => Vec::new(),
+            };
+            (fk::tool_point(chain, &q), IkSolution::given(chain, q))
+        })
+        .unzip()
 }
 
 /// The allowed joint errors (and certified ones) at every sample, in parallel, in path order:
