@@ -207,9 +207,12 @@ fn parameter_names_and_values_are_checked() {
     };
     let e = err("link3.mas: 1%");
     assert!(
-        e.starts_with("e.yaml: ") && e.contains("did you mean 'link3.mass'?"),
+        e.starts_with("e.yaml:1: ") && e.contains("did you mean 'link3.mass'?"),
         "{e}"
     );
+    // A message about a key names the key's line.
+    let e = err("link2.mass: 1%\n# a comment\nlink2.com.x: 2 kg");
+    assert!(e.starts_with("e.yaml:3: link2.com.x"), "{e}");
     let e = err("lnk3.mass: 1%");
     assert!(
         e.contains("no link 'lnk3'") && e.contains("did you mean 'link3.mass'?"),

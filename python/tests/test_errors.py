@@ -112,7 +112,7 @@ def model_cases(tmp):
         (
             lambda: chainacc.Chain.from_urdf(PUMA).dynamics(q6, params=bad_link),
             ["dynamics", str(PUMA), "--joints", "0,0,0,0,0,0", "--params", str(bad_link)],
-            f"{bad_link}: parameter 'link9.mass': no link 'link9' moves with the chain base_link -> "
+            f"{bad_link}:1: parameter 'link9.mass': no link 'link9' moves with the chain base_link -> "
             "flange (links fixed to the base do not move); did you mean 'link1.mass'?",
         ),
         (

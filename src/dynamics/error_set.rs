@@ -12,7 +12,7 @@
 
 use super::inertial_errors::{self, TorqueErrors, perturbed_inertials};
 use super::model::Model;
-use super::parameters::{InertialError, InertialParameter, errors_from_mapping};
+use super::parameters::{InertialError, InertialParameter, errors_located};
 use super::workspace::Workspace;
 use crate::error::{Error, Result};
 use crate::errors::ErrorModel;
@@ -111,30 +111,7 @@ impl ErrorSet {
         let inertial = if md.is_empty() {
             Vec::new()
         } else {
-            errors_from_mapping(&md, origin, chain).map_err(|e| match e {
-                // The line of the key the message is about: the one it starts with (`key: ...`)
-                // or quotes first (`unknown ... 'key'; did you mean 'other'?`).
-                Error::Config { origin: o, message } => {
-                    let first = |k: &str| {
-                        if message.starts_with(&format!("{k}:")) {
-                            Some(0)
-                        } else {
-                            message.find(&format!("'{k}'"))
-                        }
-                    };
-                    let key = md
-                        .keys()
-                        .filter_map(|k| k.as_str())
-                        .filter_map(|k| first(k).map(|p| (p, k)))
-                        .min()
-                        .map(|(_, k)| k);
-                    Error::Config {
-                        origin: key.map_or(o, at),
-                        message,
-                    }
-                }
-                e => e,
-            })?
+            errors_located(&md, origin, text, chain)?
         };
         let geometric = if geo.is_empty() {
             ParameterSet::with_values(model.catalogue(), Vec::new(), Vec::new())?

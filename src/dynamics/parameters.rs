@@ -342,7 +342,7 @@ pub fn errors_from_yaml(text: &str, origin: &str, chain: &Chain) -> Result<Vec<I
             "expected a mapping from parameter name to error, like `link3.mass: 1%`".into(),
         ));
     };
-    errors_from_mapping(&map, origin, chain)
+    errors_located(&map, origin, Some(text), chain)
 }
 
 /// The errors of a YAML mapping from parameter name to error (`link3.mass: 1%`), as
@@ -365,8 +365,27 @@ pub fn errors_from_mapping(
     origin: &str,
     chain: &Chain,
 ) -> Result<Vec<InertialError>> {
+    errors_located(map, origin, None, chain)
+}
+
+/// [`errors_from_mapping`]; with the mapping's `text`, a message about a key starts with
+/// `origin:line` (the key's line).
+pub(crate) fn errors_located(
+    map: &serde_yaml::Mapping,
+    origin: &str,
+    text: Option<&str>,
+    chain: &Chain,
+) -> Result<Vec<InertialError>> {
     let config = |message: String| Error::Config {
         origin: origin.to_string(),
+        message,
+    };
+    // A message about key `name`, at its line when `text` holds it.
+    let at = |name: &str, message: String| Error::Config {
+        origin: match text.and_then(|t| crate::errors::file::line_of(t, name)) {
+            Some(l) => format!("{origin}:{l}"),
+            None => origin.to_string(),
+        },
         message,
     };
     if map.is_empty() {
@@ -379,20 +398,22 @@ pub fn errors_from_mapping(
         let Some(name) = k.as_str() else {
             return Err(config(format!("key {k:?} is not a parameter name")));
         };
-        let parameter = InertialParameter::parse(chain, name).map_err(|e| config(e.to_string()))?;
-        let text = match v {
+        let parameter =
+            InertialParameter::parse(chain, name).map_err(|e| at(name, e.to_string()))?;
+        let value = match v {
             serde_yaml::Value::Number(n) => n.to_string(),
             serde_yaml::Value::String(s) => s.clone(),
             _ => {
-                return Err(config(format!(
-                    "{name}: expected a number or a string such as \"1%\" or \"2 mm\""
-                )));
+                return Err(at(
+                    name,
+                    format!("{name}: expected a number or a string such as \"1%\" or \"2 mm\""),
+                ));
             }
         };
         let q = parameter.quantity;
-        let e = ErrorValue::parse(&text, q, name)
+        let e = ErrorValue::parse(&value, q, name)
             .and_then(|e| e.absolute(parameter.nominal(chain), q.unit(), name))
-            .map_err(|e| config(e.to_string()))?;
+            .map_err(|e| at(name, e.to_string()))?;
         out.push(InertialError {
             parameter,
             value: e,
