@@ -13,21 +13,9 @@ use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 mod common;
-use common::fixtures::{repo, urdf_files};
+use common::fixtures::{load_or_guess_tip as load, repo, urdf_files};
 
 const TOL: f64 = 1e-14;
-
-/// The chain a file loads by default, or to the tip `chainacc init` would guess.
-fn load(path: &std::path::Path) -> Chain {
-    chainacc::load_chain(path, &ChainSpec::default()).unwrap_or_else(|_| {
-        let tip = chainacc::urdf::guess_tip_in_file(path, None).unwrap().tip;
-        let spec = ChainSpec {
-            tip: Some(tip),
-            ..Default::default()
-        };
-        chainacc::load_chain(path, &spec).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-    })
-}
 
 fn mimic_arm() -> Chain {
     let p = repo("tests/data/mimic/arm_with_coupled_joints.urdf");

@@ -6,27 +6,15 @@
 
 use chainacc::kinematics::fused::{FrameJacobian, PointJacobian};
 use chainacc::tolerance::{self, Allowed, JointTolerance, Method};
-use chainacc::urdf::ChainSpec;
-use chainacc::{Chain, JointKind, jacobian};
+use chainacc::{JointKind, jacobian};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 mod common;
-use common::fixtures::urdf_files;
+use common::fixtures::{load_or_guess_tip as load, urdf_files};
 
 const TOL: f64 = 1e-14;
 const ALLOWED: [f64; 3] = [0.0075, 0.0075, 0.0125];
-
-fn load(path: &std::path::Path) -> Chain {
-    chainacc::load_chain(path, &ChainSpec::default()).unwrap_or_else(|_| {
-        let tip = chainacc::urdf::guess_tip_in_file(path, None).unwrap().tip;
-        let spec = ChainSpec {
-            tip: Some(tip),
-            ..Default::default()
-        };
-        chainacc::load_chain(path, &spec).unwrap()
-    })
-}
 
 fn same(a: JointTolerance, b: JointTolerance, what: &str) {
     match (a.value(), b.value()) {

@@ -94,6 +94,18 @@ pub const DA: [f64; 3] = [0.0075, 0.0075, 0.0125];
 /// The paper's point P0 (m).
 pub const P0: [f64; 3] = [-0.25, 1.50, 1.50];
 
+/// The chain a file loads by default, or to the tip `chainacc init` would guess.
+pub fn load_or_guess_tip(path: &Path) -> Chain {
+    chainacc::load_chain(path, &ChainSpec::default()).unwrap_or_else(|_| {
+        let tip = urdf::guess_tip_in_file(path, None).unwrap().tip;
+        let spec = ChainSpec {
+            tip: Some(tip),
+            ..Default::default()
+        };
+        chainacc::load_chain(path, &spec).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    })
+}
+
 /// The paper's allowed errors as [`Allowed`].
 pub fn paper_allowed() -> Allowed {
     Allowed::new(DA[0], DA[1], DA[2]).unwrap()
