@@ -3,7 +3,7 @@
 //! rad) and for the angular rows (rad per rad).
 
 use crate::error::{Error, Result};
-use nalgebra::Matrix3xX;
+use nalgebra::{Matrix3, Matrix3xX, SMatrix};
 
 /// Above this condition number `sigma_max / sigma_min` of the tool-point Jacobian a configuration
 /// is *near singular*.
@@ -91,20 +91,9 @@ pub fn conditioning(jp: &Matrix3xX<f64>) -> Result<Conditioning> {
             "the tool-point Jacobian has an entry {v} that is not finite"
         )));
     }
-    // Zero columns up to 3 give the full 3 x 3 U (and zero singular values) for short chains.
-    let mut m = Matrix3xX::zeros(jp.ncols().max(3));
-    m.columns_mut(0, jp.ncols()).copy_from(jp);
-    let svd = m
-        .try_svd(true, false, f64::EPSILON, 10_000)
-        .ok_or_else(|| {
-            Error::InvalidInput("the SVD of the tool-point Jacobian did not converge".into())
-        })?;
-    let u = svd.u.unwrap_or_else(|| unreachable!("U was asked for"));
-    let sv = [
-        svd.singular_values[0],
-        svd.singular_values[1],
-        svd.singular_values[2],
-    ];
+    let (sv, u) = svd_3xn(jp).ok_or_else(|| {
+        Error::InvalidInput("the SVD of the tool-point Jacobian did not converge".into())
+    })?;
     let zero = (IMMOBILE_TOLERANCE * sv[0]).max(SINGULAR_VALUE_FLOOR);
     let rank = sv.iter().filter(|&&s| s > zero).count();
     let signed = |k: usize| -> [f64; 3] {
@@ -124,4 +113,92 @@ pub fn conditioning(jp: &Matrix3xX<f64>) -> Result<Conditioning> {
         immobile_directions: (rank..3).map(signed).collect(),
         weakest_direction: signed(2),
     })
+}
+
+/// The singular values (largest first) and the left singular vectors of the 3 x n `jp`.
+///
+/// nalgebra's SVD (`try_svd`, `eps` = machine epsilon) of `jp` padded with zero columns to at
+/// least 3; for 4 to 8 columns on fixed-size storage (the same algorithm, the same operations:
+/// bit for bit the dynamic result, without allocation). A 3 x 3 `jp` stays dynamic: nalgebra
+/// decomposes a fixed 3 x 3 through `J^T J`, which loses the small singular values this module
+/// ranks.
+fn svd_3xn(jp: &Matrix3xX<f64>) -> Option<([f64; 3], Matrix3<f64>)> {
+    macro_rules! fixed {
+        ($n:literal) => {{
+            let m = SMatrix::<f64, 3, $n>::from_iterator(jp.iter().copied());
+            let svd = m.try_svd(true, false, f64::EPSILON, 10_000)?;
+            let s = svd.singular_values;
+            Some(([s[0], s[1], s[2]], svd.u?))
+        }};
+    }
+    match jp.ncols() {
+        4 => fixed!(4),
+        5 => fixed!(5),
+        6 => fixed!(6),
+        7 => fixed!(7),
+        8 => fixed!(8),
+        n => {
+            // Zero columns up to 3 give the full 3 x 3 U (and zero singular values) for short
+            // chains.
+            let mut m = Matrix3xX::zeros(n.max(3));
+            m.columns_mut(0, n).copy_from(jp);
+            let svd = m.try_svd(true, false, f64::EPSILON, 10_000)?;
+            let s = &svd.singular_values;
+            let sv = [s[0], s[1], s[2]];
+            Some((sv, svd.u?.fixed_columns::<3>(0).into_owned()))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3xX;
+
+    /// The dynamic SVD of `m` padded to 3 columns (as `conditioning` once computed it).
+    fn dynamic(m: &Matrix3xX<f64>) -> ([f64; 3], Matrix3xX<f64>) {
+        let mut p = Matrix3xX::zeros(m.ncols().max(3));
+        p.columns_mut(0, m.ncols()).copy_from(m);
+        let svd = p.try_svd(true, false, f64::EPSILON, 10_000).unwrap();
+        let s = &svd.singular_values;
+        ([s[0], s[1], s[2]], svd.u.unwrap())
+    }
+
+    /// The fixed-size SVD of 4 to 8 columns is the dynamic one bit for bit, on random, rank
+    /// deficient and nearly rank deficient matrices.
+    #[test]
+    fn fixed_size_svd_is_the_dynamic_one_bit_for_bit() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut checked = 0;
+        for n in 1..=9 {
+            for case in 0..300 {
+                let mut m = Matrix3xX::from_fn(n, |_, _| next());
+                match case % 3 {
+                    // Row 2 a combination of rows 0 and 1 (rank 2), or nearly so.
+                    1 | 2 => {
+                        let (a, b) = (next(), next());
+                        let eps = if case % 3 == 1 { 0.0 } else { 1e-10 * next() };
+                        for j in 0..n {
+                            m[(2, j)] = a * m[(0, j)] + b * m[(1, j)] + eps * next();
+                        }
+                    }
+                    _ => {}
+                }
+                let (sv, u) = svd_3xn(&m).unwrap();
+                let (sv_d, u_d) = dynamic(&m);
+                assert_eq!(sv.map(f64::to_bits), sv_d.map(f64::to_bits), "n = {n}");
+                for (a, b) in u.iter().zip(u_d.iter()) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "n = {n}");
+                }
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 2700);
+    }
 }

@@ -31,7 +31,7 @@ use crate::error::{Error, Result};
 use crate::kinematics::conditioning::{Conditioning, conditioning};
 use crate::model::Chain;
 use crate::tolerance::spec::{Allowed, Row};
-use nalgebra::{Matrix3xX, Matrix6xX};
+use nalgebra::Matrix6xX;
 
 /// A derivative smaller than this (m per rad or m per m), relative to the largest one of the
 /// chain's Jacobian, counts as zero: the joint does not move that coordinate.
@@ -87,6 +87,10 @@ impl Method {
     }
 }
 
+/// One value per joint, held inline up to 8 joints (no heap allocation for the chains that
+/// [`crate::model::kernel`] specialises); read it as a slice.
+pub type PerJoint<T> = smallvec::SmallVec<[T; 8]>;
+
 /// The allowed error of one joint for one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum JointTolerance {
@@ -130,11 +134,11 @@ pub struct AxisTolerance {
     /// The allowed error of the row (m or rad).
     pub allowed: f64,
     /// `|d a / d q_j|` for each joint (m or rad per rad, or per m).
-    pub sensitivity: Vec<f64>,
+    pub sensitivity: PerJoint<f64>,
     /// `sum_j c_j |d a / d q_j|`, the denominator of eq. 16 (row unit per unit of joint error).
     pub sum: f64,
     /// The allowed error of each joint (rad or m).
-    pub joints: Vec<JointTolerance>,
+    pub joints: PerJoint<JointTolerance>,
 }
 
 /// The allowed joint errors for each axis and for all axes at once.
@@ -145,7 +149,7 @@ pub struct Tolerances {
     /// One entry per limited row, in the order of [`Allowed::rows`].
     pub axes: Vec<AxisTolerance>,
     /// For each joint, the smallest allowed error over the rows.
-    pub combined: Vec<JointTolerance>,
+    pub combined: PerJoint<JointTolerance>,
     /// How well conditioned the tool-point Jacobian is at the configuration (the same for every
     /// method).
     pub conditioning: Conditioning,
@@ -192,6 +196,35 @@ pub fn joint_tolerances(
     method: Method,
     scales: Option<&[f64]>,
 ) -> Result<Tolerances> {
+    let mut all = joint_tolerances_each(chain, jt, allowed, &[method], scales)?;
+    Ok(all.remove(0))
+}
+
+/// [`joint_tolerances`] by each of `methods` (in that order), from one Jacobian: the
+/// conditioning (one SVD, the same for every method) is computed once and shared.
+///
+/// # Errors
+/// As [`joint_tolerances`], for the first method that fails.
+///
+/// # Example
+/// ```
+/// use chainacc::{jacobian, tolerance::{self, Allowed, Method}, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let jt = jacobian::tool(&chain, &[0.26, 0.64, -1.37]);
+/// let allowed = Allowed::new(0.0075, 0.0075, 0.0125).unwrap();
+/// let methods = [Method::EqualErrors, Method::EqualEffects];
+/// let both = tolerance::joint_tolerances_each(&chain, &jt, &allowed, &methods, None).unwrap();
+/// for (t, m) in both.iter().zip(methods) {
+///     assert_eq!(*t, tolerance::joint_tolerances(&chain, &jt, &allowed, m, None).unwrap());
+/// }
+/// ```
+pub fn joint_tolerances_each(
+    chain: &Chain,
+    jt: &Matrix6xX<f64>,
+    allowed: &Allowed,
+    methods: &[Method],
+    scales: Option<&[f64]>,
+) -> Result<Vec<Tolerances>> {
     let n = chain.dof();
     if jt.ncols() != n {
         return Err(Error::InvalidInput(format!(
@@ -199,98 +232,106 @@ pub fn joint_tolerances(
             jt.ncols()
         )));
     }
-    let ones = vec![1.0; n];
-    let scales = match scales {
-        Some(s) => {
-            check_scales(chain, s)?;
-            s
-        }
-        None => {
-            if method == Method::EqualErrors && chain.mixes_units() {
-                return Err(mixed_units_error(chain));
+    if let Some(s) = scales {
+        check_scales(chain, s)?;
+    }
+    // A coefficient counts as zero relative to the largest of its kind (m per rad: rows 0..3, rad
+    // per rad: rows 3..6), and at rounding level whatever the largest.
+    let largest_of = |first: usize| {
+        let mut m = 0.0f64;
+        for j in 0..n {
+            for r in first..first + 3 {
+                m = m.max(jt[(r, j)].abs());
             }
-            &ones
         }
-    };
-    let jp = jt.fixed_rows::<3>(0).into_owned();
-    let jw = jt.fixed_rows::<3>(3).into_owned();
-    // A coefficient counts as zero relative to the largest of its kind (m per rad, rad per rad),
-    // and at rounding level whatever the largest.
-    let largest = |m: &Matrix3xX<f64>| {
-        m.iter()
-            .fold(0.0f64, |a, v| a.max(v.abs()))
-            .max(f64::MIN_POSITIVE)
+        m.max(f64::MIN_POSITIVE)
     };
     let zero = [
-        (ZERO_SENSITIVITY * largest(&jp)).max(ZERO_SENSITIVITY_FLOOR),
-        (ZERO_SENSITIVITY * largest(&jw)).max(ZERO_SENSITIVITY_FLOOR),
+        (ZERO_SENSITIVITY * largest_of(0)).max(ZERO_SENSITIVITY_FLOOR),
+        (ZERO_SENSITIVITY * largest_of(3)).max(ZERO_SENSITIVITY_FLOOR),
     ];
-    let axes: Vec<AxisTolerance> = allowed
-        .iter()
-        .map(|(row, da)| {
-            let sensitivity: Vec<f64> = (0..n).map(|j| jt[(row.index(), j)].abs()).collect();
-            row_tolerance(
-                row,
-                da,
-                sensitivity,
-                zero[usize::from(row.is_angular())],
-                scales,
-                method,
-            )
-        })
-        .collect();
-    let combined = (0..n)
-        .map(|j| {
-            axes.iter()
-                .map(|a| a.joints[j])
-                .fold(JointTolerance::Unconstrained, JointTolerance::min)
-        })
-        .collect();
-    Ok(Tolerances {
-        method,
-        axes,
-        combined,
-        conditioning: conditioning(&jp)?,
-        angular_conditioning: if allowed.has_orientation() {
-            Some(conditioning(&jw)?)
-        } else {
-            None
-        },
-    })
+    let mut shared: Option<(Conditioning, Option<Conditioning>)> = None;
+    let mut out = Vec::with_capacity(methods.len());
+    for &method in methods {
+        if scales.is_none() && method == Method::EqualErrors && chain.mixes_units() {
+            return Err(mixed_units_error(chain));
+        }
+        let axes: Vec<AxisTolerance> = allowed
+            .iter()
+            .map(|(row, da)| {
+                let sensitivity: PerJoint<f64> =
+                    (0..n).map(|j| jt[(row.index(), j)].abs()).collect();
+                row_tolerance(
+                    row,
+                    da,
+                    sensitivity,
+                    zero[usize::from(row.is_angular())],
+                    scales,
+                    method,
+                )
+            })
+            .collect();
+        let combined = (0..n)
+            .map(|j| {
+                axes.iter()
+                    .map(|a| a.joints[j])
+                    .fold(JointTolerance::Unconstrained, JointTolerance::min)
+            })
+            .collect();
+        let (conditioning, angular_conditioning) = match &shared {
+            Some(c) => c.clone(),
+            None => {
+                let c = (
+                    conditioning(&jt.fixed_rows::<3>(0).into_owned())?,
+                    if allowed.has_orientation() {
+                        Some(conditioning(&jt.fixed_rows::<3>(3).into_owned())?)
+                    } else {
+                        None
+                    },
+                );
+                shared.insert(c).clone()
+            }
+        };
+        out.push(Tolerances {
+            method,
+            axes,
+            combined,
+            conditioning,
+            angular_conditioning,
+        });
+    }
+    Ok(out)
 }
 
-/// One row's allowed joint errors by `method`, from its absolute coefficients.
+/// One row's allowed joint errors by `method`, from its absolute coefficients (`scales` `None`
+/// for all 1).
 fn row_tolerance(
     row: Row,
     da: f64,
-    sensitivity: Vec<f64>,
+    sensitivity: PerJoint<f64>,
     zero: f64,
-    scales: &[f64],
+    scales: Option<&[f64]>,
     method: Method,
 ) -> AxisTolerance {
     let n = sensitivity.len();
-    let moves: Vec<bool> = sensitivity.iter().map(|&s| s > zero).collect();
-    let sum: f64 = sensitivity.iter().zip(scales).map(|(s, c)| s * c).sum();
+    let c = |j: usize| scales.map_or(1.0, |s| s[j]);
+    let sum: f64 = sensitivity.iter().enumerate().map(|(j, s)| s * c(j)).sum();
     let joints = match method {
         Method::EqualErrors => {
-            if moves.iter().any(|&m| m) {
+            if sensitivity.iter().any(|&s| s > zero) {
                 let t = da / sum;
-                scales
-                    .iter()
-                    .map(|c| JointTolerance::Limited(c * t))
-                    .collect()
+                (0..n).map(|j| JointTolerance::Limited(c(j) * t)).collect()
             } else {
-                vec![JointTolerance::Unconstrained; n]
+                smallvec::smallvec![JointTolerance::Unconstrained; n]
             }
         }
         Method::EqualEffects => {
-            let n = n as f64;
+            let nf = n as f64;
             sensitivity
                 .iter()
-                .zip(&moves)
-                .map(|(&s, &m)| {
-                    if m {
-                        JointTolerance::Limited(da / (n * s))
+                .map(|&s| {
+                    if s > zero {
+                        JointTolerance::Limited(da / (nf * s))
                     } else {
                         JointTolerance::Unconstrained
                     }
