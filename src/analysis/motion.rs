@@ -83,14 +83,14 @@ pub(super) fn timed(
                     state.t
                 )));
             }
-            sample.motion = Some(SampleMotion {
+            sample.motion = Some(Box::new(SampleMotion {
                 t: state.t,
                 sd: state.sd,
                 sdd: state.sdd,
                 qd,
                 qdd,
                 tool,
-            });
+            }));
             Ok(())
         })?;
     let legs = timing

@@ -230,7 +230,7 @@ pub struct BranchSummary {
     pub whole_box: Vec<Option<Vec<f64>>>,
 }
 
-/// One sample of a trajectory.
+/// One sample of a trajectory (the optional parts boxed: a long trajectory moves many samples).
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Sample {
     /// The sample's index along the whole trajectory (0 at the start): the row of the CSV, also
@@ -252,17 +252,17 @@ pub struct Sample {
     pub certified: Vec<Option<Certified>>,
     /// With `geometric_errors:`: the pose error of the parameter errors at this sample.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub geometric: Option<GeometricSample>,
+    pub geometric: Option<Box<GeometricSample>>,
     /// With `timing:`: the time, the joint rates and accelerations and the tool's motion.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub motion: Option<SampleMotion>,
+    pub motion: Option<Box<SampleMotion>>,
     /// With `timing:` and `geometric_errors:`: the velocity and acceleration errors (eq. 57).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub motion_errors: Option<crate::analysis::trajectory_errors::SampleMotionErrors>,
+    pub motion_errors: Option<Box<crate::analysis::trajectory_errors::SampleMotionErrors>>,
     /// With `timing:` and `geometric_errors.allowed_velocity` (or `allowed_acceleration`): the
     /// allowed joint-rate (and joint-acceleration) errors at this sample.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub allowed_rates: Option<crate::analysis::trajectory_errors::SampleRates>,
+    pub allowed_rates: Option<Box<crate::analysis::trajectory_errors::SampleRates>>,
 }
 
 /// The motion at one sample of a timed trajectory (SI units, base axes).

@@ -12,7 +12,7 @@ use crate::kinematics::trajectory::{self, PathPoint, PathSpec, Waypoint};
 use crate::kinematics::{fk, jacobian, motion};
 use crate::model::Chain;
 use crate::tolerance;
-use nalgebra::Vector3;
+use nalgebra::{Matrix6xX, Vector3};
 use rayon::prelude::*;
 
 /// Samples the trajectory, solves IK along it (tool-point paths) and computes the allowed joint
@@ -141,42 +141,52 @@ pub(crate) fn samples_along(
         .zip(solutions)
         .zip(s)
         .enumerate()
-        .map(|(k, (((w, p), sol), &s))| {
-            let jt = jacobian::tool(chain, &sol.q);
-            let tolerances = settings
-                .methods
-                .iter()
-                .map(|&m| {
-                    tolerance::joint_tolerances(chain, &jt, allowed, m, settings.scales.as_deref())
+        .map_init(
+            || {
+                (
+                    jacobian::Workspace::new(chain),
+                    Matrix6xX::zeros(chain.dof()),
+                )
+            },
+            |(ws, jt), (k, (((w, p), sol), &s))| {
+                // The tool Jacobian as jacobian::tool computes it, in this thread's buffers.
+                ws.update(chain, &sol.q);
+                ws.tool_jacobian_into(jt);
+                let tolerances = tolerance::joint_tolerances_each(
+                    chain,
+                    jt,
+                    allowed,
+                    &settings.methods,
+                    settings.scales.as_deref(),
+                )?;
+                let certified = if settings.certify {
+                    tolerances
+                        .iter()
+                        .map(|t| certified(chain, &sol.q, t, allowed))
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                let geometric = settings
+                    .geometric
+                    .as_ref()
+                    .map(|g| crate::analysis::geometric::geometric_sample(&g.model, &g.set, &sol.q))
+                    .transpose()?;
+                Ok(Sample {
+                    index: first + k,
+                    u: w.u,
+                    s,
+                    position: [p.x, p.y, p.z],
+                    q: sol.q.clone(),
+                    within_limits: sol.within_limits,
+                    tolerances,
+                    certified,
+                    geometric: geometric.map(Box::new),
+                    motion_errors: None,
+                    allowed_rates: None,
+                    motion: None,
                 })
-                .collect::<Result<Vec<_>>>()?;
-            let certified = if settings.certify {
-                tolerances
-                    .iter()
-                    .map(|t| certified(chain, &sol.q, t, allowed))
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            let geometric = settings
-                .geometric
-                .as_ref()
-                .map(|g| crate::analysis::geometric::geometric_sample(&g.model, &g.set, &sol.q))
-                .transpose()?;
-            Ok(Sample {
-                index: first + k,
-                u: w.u,
-                s,
-                position: [p.x, p.y, p.z],
-                q: sol.q.clone(),
-                within_limits: sol.within_limits,
-                tolerances,
-                certified,
-                geometric,
-                motion_errors: None,
-                allowed_rates: None,
-                motion: None,
-            })
-        })
+            },
+        )
         .collect()
 }

@@ -61,14 +61,14 @@ pub fn add_motion_errors(g: &GeometricSettings, samples: &mut [Sample]) -> Resul
             let lin = e.apply(&g.set.values, &g.rates);
             let worst = e.worst_case(&g.set.values, &g.rates);
             let rss = e.rss(&g.set.values, &g.rates);
-            s.motion_errors = Some(SampleMotionErrors {
+            s.motion_errors = Some(Box::new(SampleMotionErrors {
                 velocity: Part::of(&lin, 0),
                 velocity_worst_case: Part::of(&worst, 0),
                 acceleration: Part::of(&lin, 6),
                 acceleration_worst_case: Part::of(&worst, 6),
                 velocity_rss: Part::of(&rss, 0),
                 acceleration_rss: Part::of(&rss, 6),
-            });
+            }));
         },
     );
     Ok(())
@@ -266,12 +266,12 @@ pub fn add_allowed_rates(
             };
             let velocity = inverse(&g.allowed_velocity, Level::Velocity);
             let acceleration = inverse(&g.allowed_acceleration, Level::Acceleration);
-            s.allowed_rates = Some(SampleRates {
+            s.allowed_rates = Some(Box::new(SampleRates {
                 held_q,
                 velocity,
                 acceleration,
                 notes,
-            });
+            }));
         },
     );
     Ok(())

@@ -54,7 +54,11 @@ const QUANTITIES: [Quantity; 4] = [
 /// untimed one.
 pub fn motion_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure> {
     let timing = t.timing.as_ref()?;
-    let motions: Vec<&SampleMotion> = t.samples.iter().filter_map(|s| s.motion.as_ref()).collect();
+    let motions: Vec<&SampleMotion> = t
+        .samples
+        .iter()
+        .filter_map(|s| s.motion.as_deref())
+        .collect();
     let u = &a.display;
     let panels = QUANTITIES
         .iter()

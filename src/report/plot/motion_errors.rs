@@ -87,7 +87,7 @@ pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figur
     let points: Vec<(f64, &SampleMotionErrors)> = t
         .samples
         .iter()
-        .filter_map(|s| Some((s.motion.as_ref()?.t, s.motion_errors.as_ref()?)))
+        .filter_map(|s| Some((s.motion.as_ref()?.t, s.motion_errors.as_deref()?)))
         .collect();
     if points.is_empty() {
         return None;
