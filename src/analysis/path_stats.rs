@@ -57,14 +57,17 @@ impl PathStats {
         };
         for (i, s) in samples.iter().enumerate() {
             let k = self.conditioning.samples;
-            if let Some(prev) = &self.prev_q {
+            let prev = match i {
+                0 => self.prev_q.as_deref(),
+                _ => Some(samples[i - 1].q.as_slice()),
+            };
+            if let Some(prev) = prev {
                 self.largest_step = prev
                     .iter()
                     .zip(&s.q)
                     .map(|(a, b)| (a - b).abs())
                     .fold(self.largest_step, f64::max);
             }
-            self.prev_q = Some(s.q.clone());
             if let Some(Some(sh)) = short.get(i) {
                 self.short += 1;
                 if self.worst_short.is_none_or(|(_, w)| {
@@ -103,6 +106,9 @@ impl PathStats {
                 }
             }
             self.conditioning.samples += 1;
+        }
+        if let Some(last) = samples.last() {
+            self.prev_q = Some(last.q.clone());
         }
     }
 

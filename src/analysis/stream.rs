@@ -23,6 +23,7 @@ use crate::kinematics::ik::IkSolution;
 use crate::kinematics::trajectory::{self, PathSpec};
 use crate::model::Chain;
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 /// The evenly spaced samples a streamed trajectory keeps (summary, JSON, HTML, figures); a
 /// trajectory of at most this many samples keeps every sample and is not streamed.
@@ -226,23 +227,29 @@ impl Keeper {
     /// Keeps what it must of `samples` (samples `start..`; `start` is a multiple of the bucket
     /// length), `named` the indices the warnings name.
     fn add(&mut self, start: usize, samples: Vec<Sample>, named: &[usize]) {
-        let mut keep = vec![false; samples.len()];
-        for (k, flag) in keep.iter_mut().enumerate() {
-            let i = start + k;
-            *flag = i.is_multiple_of(self.stride) || i + 1 == self.total || named.contains(&i);
-        }
-        for (b, chunk) in samples.chunks(self.bucket).enumerate() {
-            for k in extremes(chunk) {
-                keep[b * self.bucket + k] = true;
-            }
-        }
-        self.kept.extend(
-            samples
-                .into_iter()
-                .zip(keep)
-                .filter(|(_, k)| *k)
-                .map(|(s, _)| s),
-        );
+        // Each bucket's extremes in parallel; the samples not kept are dropped in parallel too.
+        let keep: Vec<bool> = samples
+            .par_chunks(self.bucket)
+            .enumerate()
+            .flat_map_iter(|(b, chunk)| {
+                let mut flags = vec![false; chunk.len()];
+                for k in extremes(chunk) {
+                    flags[k] = true;
+                }
+                for (k, flag) in flags.iter_mut().enumerate() {
+                    let i = start + b * self.bucket + k;
+                    *flag |=
+                        i.is_multiple_of(self.stride) || i + 1 == self.total || named.contains(&i);
+                }
+                flags
+            })
+            .collect();
+        let kept: Vec<Sample> = samples
+            .into_par_iter()
+            .zip(keep)
+            .filter_map(|(s, k)| k.then_some(s))
+            .collect();
+        self.kept.extend(kept);
     }
 }
 
