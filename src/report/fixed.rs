@@ -7,8 +7,6 @@
 //! exact formatting rounds the exact binary value. Values it cannot scale within 64 bits
 //! (`|v| 10^d >= 2^64`), more than 18 digits, infinities and NaN go to the standard library.
 
-use std::fmt::Write as _;
-
 /// `10^d` for `d` in `0..=18`.
 const POW10: [u64; 19] = {
     let mut p = [1u64; 19];
@@ -22,10 +20,12 @@ const POW10: [u64; 19] = {
 
 /// Appends `v` to `out` with `decimals` digits after the decimal point, exactly as
 /// `write!(out, "{:.*}", decimals, v)` does (a `-` for negative values, `-0.0` included).
-pub(crate) fn push_fixed(out: &mut String, v: f64, decimals: usize) {
+pub(crate) fn push_fixed(out: &mut Vec<u8>, v: f64, decimals: usize) {
     match scaled(v, decimals) {
         Some(q) => push_scaled(out, v.is_sign_negative(), q, decimals),
         None => {
+            use std::io::Write as _;
+            // Writing to a Vec cannot fail.
             let _ = write!(out, "{v:.decimals$}");
         }
     }
@@ -71,33 +71,52 @@ fn scaled(v: f64, decimals: usize) -> Option<u64> {
     u64::try_from(q).ok()
 }
 
+/// The two-digit numbers `00` to `99`, as text.
+const PAIRS: [u8; 200] = {
+    let mut t = [0u8; 200];
+    let mut i = 0;
+    while i < 100 {
+        t[2 * i] = b'0' + (i / 10) as u8;
+        t[2 * i + 1] = b'0' + (i % 10) as u8;
+        i += 1;
+    }
+    t
+};
+
 /// Appends `-`(if `negative`) `q / 10^d` `.` `q % 10^d` (zero-padded to `d` digits).
-fn push_scaled(out: &mut String, negative: bool, q: u64, decimals: usize) {
-    // 20 digits of a u64, a point and a sign.
-    let mut buf = [0u8; 24];
-    let mut at = buf.len();
+fn push_scaled(out: &mut Vec<u8>, negative: bool, q: u64, decimals: usize) {
+    // A sign, 20 digits of a u64 (at least decimals + 1 of them) and the point.
+    const END: usize = 23;
+    let mut buf = [b'0'; END + 1];
+    let mut at = END;
     let mut rest = q;
-    let mut digits = 0;
-    loop {
+    // Two digits at a time (divisions by a constant), right to left.
+    while rest >= 100 {
+        let pair = (rest % 100) as usize;
+        rest /= 100;
+        at -= 2;
+        buf[at..at + 2].copy_from_slice(&PAIRS[2 * pair..2 * pair + 2]);
+    }
+    if rest >= 10 {
+        at -= 2;
+        buf[at..at + 2].copy_from_slice(&PAIRS[2 * rest as usize..2 * rest as usize + 2]);
+    } else {
         at -= 1;
-        buf[at] = b'0' + (rest % 10) as u8;
-        rest /= 10;
-        digits += 1;
-        if digits == decimals {
-            at -= 1;
-            buf[at] = b'.';
-        }
-        // At least one digit before the point.
-        if rest == 0 && digits > decimals {
-            break;
-        }
+        buf[at] = b'0' + rest as u8;
+    }
+    // Zero-padded (buf holds '0's) to one digit before the point.
+    at = at.min(END - decimals - 1);
+    if decimals > 0 {
+        // The fraction one place right, the point before it.
+        buf.copy_within(END - decimals..END, END - decimals + 1);
+        buf[END - decimals] = b'.';
     }
     if negative {
         at -= 1;
         buf[at] = b'-';
     }
-    // Only ASCII digits, '.' and '-'.
-    out.push_str(std::str::from_utf8(&buf[at..]).unwrap_or_default());
+    let end = if decimals > 0 { END + 1 } else { END };
+    out.extend_from_slice(&buf[at..end]);
 }
 
 #[cfg(test)]
@@ -106,9 +125,9 @@ mod tests {
     use proptest::prelude::*;
 
     fn fixed(v: f64, d: usize) -> String {
-        let mut s = String::new();
+        let mut s = Vec::new();
         push_fixed(&mut s, v, d);
-        s
+        String::from_utf8(s).unwrap()
     }
 
     fn check(v: f64, d: usize) {

@@ -114,9 +114,7 @@ impl CsvLayout {
 pub fn trajectory_csv(a: &Analysis, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
     let l = CsvLayout::of(a, t);
     let mut out = header_bytes(&l)?;
-    let mut text = String::with_capacity(t.samples.len() * 256);
-    rows(&l, &t.samples, &mut text);
-    out.extend_from_slice(text.as_bytes());
+    rows(&l, &t.samples, &mut out);
     Ok(out)
 }
 
@@ -128,39 +126,45 @@ fn header_bytes(l: &CsvLayout) -> Result<Vec<u8>> {
         .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
 }
 
-/// Appends the rows of `samples` to `out`.
-fn rows(l: &CsvLayout, samples: &[Sample], out: &mut String) {
-    for s in samples {
+/// Appends the rows of `samples` to `out` (room for all of them reserved from the length of the
+/// first, so that `out` grows once).
+fn rows(l: &CsvLayout, samples: &[Sample], out: &mut Vec<u8>) {
+    for (k, s) in samples.iter().enumerate() {
+        let before = out.len();
         row(l, s, &mut Cells::new(out));
-        out.push('\n');
+        out.push(b'\n');
+        if k == 0 {
+            let first = out.len() - before;
+            out.reserve((first + first / 8) * (samples.len() - 1));
+        }
     }
 }
 
 /// The cells of one CSV row, written straight into a text: numbers, booleans and empty cells,
 /// which never need quoting (so the text equals what the `csv` crate writes).
 pub(crate) struct Cells<'a> {
-    out: &'a mut String,
+    out: &'a mut Vec<u8>,
     first: bool,
 }
 
 impl<'a> Cells<'a> {
-    fn new(out: &'a mut String) -> Self {
+    fn new(out: &'a mut Vec<u8>) -> Self {
         Self { out, first: true }
     }
 
     /// The next cell.
     pub(crate) fn put(&mut self, cell: std::fmt::Arguments) {
-        use std::fmt::Write as _;
         if !std::mem::take(&mut self.first) {
-            self.out.push(',');
+            self.out.push(b',');
         }
+        // Writing to a Vec cannot fail.
         let _ = self.out.write_fmt(cell);
     }
 
     /// The next cell: `v` with `decimals` digits after the point (as `{:.decimals$}` writes it).
     pub(crate) fn fixed(&mut self, v: f64, decimals: usize) {
         if !std::mem::take(&mut self.first) {
-            self.out.push(',');
+            self.out.push(b',');
         }
         super::fixed::push_fixed(self.out, v, decimals);
     }
@@ -305,16 +309,16 @@ const ROWS_PER_TASK: usize = 1024;
 
 impl SampleSink for CsvSink {
     fn samples(&mut self, block: &[Sample]) -> Result<()> {
-        let texts: Vec<String> = block
+        let texts: Vec<Vec<u8>> = block
             .par_chunks(ROWS_PER_TASK)
             .map(|chunk| {
-                let mut out = String::with_capacity(chunk.len() * 256);
+                let mut out = Vec::new();
                 rows(&self.layout, chunk, &mut out);
                 out
             })
             .collect();
         for t in &texts {
-            self.file.write_all(t.as_bytes()).map_err(self.io())?;
+            self.file.write_all(t).map_err(self.io())?;
         }
         Ok(())
     }
