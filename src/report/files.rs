@@ -1,7 +1,7 @@
 //! The output files of `chainacc analyze`: CSV, JSON, and writing them all or none.
 
 use super::tables::ctx;
-use crate::analysis::{Analysis, PointAnalysis};
+use crate::analysis::{Analysis, PointAnalysis, TrajectoryAnalysis};
 use crate::error::{Error, Result};
 
 /// The corner tables of one point as CSV: one row per method, axis and corner.
@@ -84,18 +84,136 @@ fn csv_err(e: csv::Error) -> Error {
     Error::InvalidInput(format!("CSV: {e}"))
 }
 
-/// The JSON summary (SI units throughout).
+/// The JSON summary (SI units throughout): pretty-printed, every object's keys in sorted order.
+///
+/// Written as `serde_json::to_vec_pretty(&json!({..., "analysis": a, ...}))` writes it, byte for
+/// byte, but without the JSON tree of every trajectory sample at once: the tree holds the analysis
+/// without its samples, and each sample's tree is built, written and dropped in turn (a long
+/// trajectory's kept samples are most of the file; their trees would be several times its size).
 pub fn summary_json(a: &Analysis, config_name: &str, config_text: &str) -> Result<Vec<u8>> {
+    let head = without_samples(a);
     let v = serde_json::json!({
         "schema_version": super::SCHEMA_VERSION,
         "tool": "chainacc",
         "version": env!("CARGO_PKG_VERSION"),
         "config": config_name,
         "units": "SI: lengths in m, angles and revolute joint values in rad, prismatic joint values in m; null tolerance = unconstrained",
-        "analysis": a,
+        "analysis": head,
         "config_text": config_text,
     });
-    serde_json::to_vec_pretty(&v).map_err(|e| Error::InvalidInput(format!("JSON: {e}")))
+    let tree = Tree {
+        v: &v,
+        at: At::Root,
+        a,
+    };
+    serde_json::to_vec_pretty(&tree).map_err(|e| Error::InvalidInput(format!("JSON: {e}")))
+}
+
+/// `a` without its trajectories' samples.
+fn without_samples(a: &Analysis) -> Analysis {
+    Analysis {
+        chain: a.chain.clone(),
+        allowed: a.allowed.clone(),
+        allowed_rows: a.allowed_rows.clone(),
+        display: a.display,
+        methods: a.methods.clone(),
+        joint_scale: a.joint_scale.clone(),
+        points: a.points.clone(),
+        trajectories: a
+            .trajectories
+            .iter()
+            .map(|t| TrajectoryAnalysis {
+                name: t.name.clone(),
+                kind: t.kind,
+                samples_total: t.samples_total,
+                samples_kept: t.samples_kept,
+                samples: Vec::new(),
+                largest_step: t.largest_step,
+                warnings: t.warnings.clone(),
+                branch_table: t.branch_table.clone(),
+                best_branch: t.best_branch,
+                timing: t.timing.clone(),
+                turning: t.turning.clone(),
+                rate_minima: t.rate_minima.clone(),
+                conditioning: t.conditioning.clone(),
+            })
+            .collect(),
+        warnings: a.warnings.clone(),
+        dynamics: a.dynamics.clone(),
+    }
+}
+
+/// Where a node of the summary's tree is: the samples of trajectory `i` are at
+/// `analysis.trajectories[i].samples`.
+#[derive(Clone, Copy)]
+enum At {
+    Root,
+    Analysis,
+    Trajectories,
+    Trajectory(usize),
+    Other,
+}
+
+/// A node of the summary's JSON tree, serialised as it is, except the (empty) samples of each
+/// trajectory, which become that trajectory's samples of `a`, each converted to a tree (its keys
+/// sorted) on its own.
+struct Tree<'a> {
+    v: &'a serde_json::Value,
+    at: At,
+    a: &'a Analysis,
+}
+
+impl serde::Serialize for Tree<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::{SerializeMap, SerializeSeq};
+        use serde_json::Value;
+        let child = |v, at| Tree { v, at, a: self.a };
+        match self.v {
+            Value::Object(map) => {
+                let mut m = s.serialize_map(Some(map.len()))?;
+                for (k, v) in map {
+                    match (self.at, k.as_str()) {
+                        (At::Trajectory(i), "samples") => {
+                            m.serialize_entry(k, &Samples(&self.a.trajectories[i].samples))?;
+                        }
+                        (At::Root, "analysis") => m.serialize_entry(k, &child(v, At::Analysis))?,
+                        (At::Analysis, "trajectories") => {
+                            m.serialize_entry(k, &child(v, At::Trajectories))?;
+                        }
+                        _ => m.serialize_entry(k, &child(v, At::Other))?,
+                    }
+                }
+                m.end()
+            }
+            Value::Array(list) => {
+                let mut q = s.serialize_seq(Some(list.len()))?;
+                for (i, v) in list.iter().enumerate() {
+                    let at = match self.at {
+                        At::Trajectories => At::Trajectory(i),
+                        _ => At::Other,
+                    };
+                    q.serialize_element(&child(v, at))?;
+                }
+                q.end()
+            }
+            leaf => leaf.serialize(s),
+        }
+    }
+}
+
+/// The samples of a trajectory, each as its own sorted JSON tree.
+struct Samples<'a>(&'a [crate::analysis::Sample]);
+
+impl serde::Serialize for Samples<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::{Error as _, SerializeSeq};
+        let mut q = s.serialize_seq(Some(self.0.len()))?;
+        for sample in self.0 {
+            let v = serde_json::to_value(sample).map_err(S::Error::custom)?;
+            q.serialize_element(&v)?;
+        }
+        q.end()
+    }
 }
 
 /// Every output file of an analysis: `(file name, contents)`.
@@ -189,4 +307,40 @@ pub fn output_files(
         super::html::report_html(a, config_name, config_text, &figures).into_bytes(),
     ));
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::LoadedConfig;
+
+    /// The summary written sample by sample is the one of the whole tree, byte for byte: on the
+    /// bundled configs (points, timed trajectories, geometric errors, dynamics).
+    #[test]
+    fn summary_equals_the_whole_tree_written_at_once() {
+        for config in [
+            "configs/rrr.yaml",
+            "configs/ur5.yaml",
+            "configs/puma560.yaml",
+        ] {
+            let cfg = LoadedConfig::from_file(config).unwrap();
+            let text = cfg.text.clone();
+            let a = cfg.analyze().unwrap();
+            assert!(
+                a.trajectories.iter().any(|t| !t.samples.is_empty()),
+                "{config}"
+            );
+            let whole = serde_json::json!({
+                "schema_version": super::super::SCHEMA_VERSION,
+                "tool": "chainacc",
+                "version": env!("CARGO_PKG_VERSION"),
+                "config": "c",
+                "units": "SI: lengths in m, angles and revolute joint values in rad, prismatic joint values in m; null tolerance = unconstrained",
+                "analysis": &a,
+                "config_text": &text,
+            });
+            let expected = serde_json::to_vec_pretty(&whole).unwrap();
+            assert_eq!(summary_json(&a, "c", &text).unwrap(), expected, "{config}");
+        }
+    }
 }
