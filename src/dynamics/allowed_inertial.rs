@@ -1,7 +1,8 @@
 //! The allowed inertial-parameter errors at one state, by both first-order rules, over the
 //! parameters a user names or over every inertial parameter of the moving links: the choice of
-//! parameters ([`selected_parameters`]) and the two methods ([`allowed_inertial_at`]) shared by
-//! `chainacc dynamics --allowed-torque` and analyze's `dynamics.allowed_torque`.
+//! parameters ([`selected_parameters`]) and the two methods ([`allowed_inertial_at`]) behind
+//! `chainacc dynamics --allowed-torque`, for any front end (an analyze config key is still to
+//! come).
 //!
 //! Equal errors are equal *relative* errors (each parameter's scale factor is its nominal value,
 //! [`relative_scales`]), so a parameter of nominal value 0 has none and is left out.
