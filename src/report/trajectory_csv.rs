@@ -261,10 +261,14 @@ pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Cells) {
 }
 
 /// Streams a trajectory's CSV into a file: the header first, then each block's rows, formatted
-/// in parallel (formatting costs more than computing) and appended in path order.
+/// in parallel (formatting costs more than computing) and appended in path order by a writer
+/// thread (so that copying the text into the file overlaps the next block's work).
 pub(crate) struct CsvSink {
     layout: CsvLayout,
-    file: std::io::BufWriter<std::fs::File>,
+    /// The texts to append, in order; `None` once finished.
+    texts: Option<std::sync::mpsc::SyncSender<Vec<Vec<u8>>>>,
+    /// The writer thread: the file written and flushed, or the first write error.
+    writer: Option<std::thread::JoinHandle<std::io::Result<std::fs::File>>>,
     path: std::path::PathBuf,
     /// Where the finished file goes ([`super::staging::Staged`] left with it until `finish`).
     staged: Option<super::staging::Staged>,
@@ -287,9 +291,24 @@ impl CsvSink {
         let f = std::fs::File::create(&path).map_err(io)?;
         let mut file = std::io::BufWriter::with_capacity(1 << 20, f);
         file.write_all(&header_bytes(&layout)?).map_err(io)?;
+        // Two blocks in flight at most: memory stays bounded when the disk is slow.
+        let (texts, receive) = std::sync::mpsc::sync_channel::<Vec<Vec<u8>>>(2);
+        let writer = std::thread::Builder::new()
+            .name("csv writer".into())
+            .spawn(move || {
+                for block in receive {
+                    for t in &block {
+                        file.write_all(t)?;
+                    }
+                }
+                file.into_inner()
+                    .map_err(std::io::IntoInnerError::into_error)
+            })
+            .map_err(io)?;
         Ok(Self {
             layout,
-            file,
+            texts: Some(texts),
+            writer: Some(writer),
             path,
             staged: Some(staged),
             done,
@@ -300,6 +319,30 @@ impl CsvSink {
         move |source| Error::Io {
             path: self.path.clone(),
             source,
+        }
+    }
+
+    /// Stops the writer thread and returns its file (or its first error).
+    fn join(&mut self) -> Result<std::fs::File> {
+        drop(self.texts.take());
+        let writer = self
+            .writer
+            .take()
+            .ok_or_else(|| Error::InvalidInput("CSV: the writer already stopped".into()))?;
+        let file = writer
+            .join()
+            .map_err(|_| Error::InvalidInput("CSV: the writer panicked".into()))?;
+        file.map_err(self.io())
+    }
+}
+
+impl Drop for CsvSink {
+    /// A sink dropped before `finish` (the analysis failed) waits for its writer, so that the
+    /// staged file it leaves with is closed when it is removed.
+    fn drop(&mut self) {
+        drop(self.texts.take());
+        if let Some(w) = self.writer.take() {
+            let _ = w.join();
         }
     }
 }
@@ -317,15 +360,18 @@ impl SampleSink for CsvSink {
                 out
             })
             .collect();
-        for t in &texts {
-            self.file.write_all(t).map_err(self.io())?;
+        let sent = self.texts.as_ref().is_some_and(|t| t.send(texts).is_ok());
+        if !sent {
+            // The writer stopped: its error says why.
+            self.join()?;
+            return Err(Error::InvalidInput("CSV: the writer stopped".into()));
         }
         Ok(())
     }
 
     fn finish(&mut self) -> Result<()> {
-        self.file.flush().map_err(self.io())?;
-        self.file.get_ref().sync_all().map_err(self.io())?;
+        let file = self.join()?;
+        file.sync_all().map_err(self.io())?;
         if let Some(s) = self.staged.take() {
             self.done
                 .lock()
