@@ -121,3 +121,7 @@ dynamics:
     joint2.origin.z: 0.05 mm           # L1
     joint3.origin.y: 0.05 mm           # L2
     joint2.q: 0.01 deg                 # encoder zero offset
+  # The inverse model at every point: how well must the masses and centres of mass above be
+  # known so that the gravity torques are right to 0.5, 2 and 0.5 N m? (By equal errors, every
+  # parameter the same relative error; by equal effects, the same share of the torque error.)
+  allowed_torque: [0.5 N m, 2 N m, 0.5 N m]

@@ -16,6 +16,7 @@
 
 use crate::analysis::result::{PointAnalysis, TrajectoryAnalysis};
 use crate::analysis::turning::{Turning, turning};
+use crate::dynamics::allowed_inertial::{AllowedInertialReport, allowed_inertial_at};
 use crate::dynamics::error_set::{ErrorSet, joint_acceleration_error, torque_errors};
 use crate::dynamics::inertial_errors::TorqueErrors;
 use crate::dynamics::{Model, Workspace};
@@ -29,6 +30,9 @@ pub struct DynamicsSettings {
     pub model: Model,
     /// The parameter errors, when given.
     pub errors: Option<ErrorSet>,
+    /// The allowed torque error of each joint (N m or N), when given: the allowed
+    /// inertial-parameter errors at every point.
+    pub allowed_torque: Option<Vec<f64>>,
 }
 
 /// The torques at one state and their errors.
@@ -56,6 +60,10 @@ pub struct PointTorques {
     pub q: Vec<f64>,
     /// Torques held still there.
     pub torques: StateTorques,
+    /// With `allowed_torque`: the allowed inertial-parameter errors held still there, by equal
+    /// errors and equal effects ([`crate::dynamics::allowed_inertial::allowed_inertial_at`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub allowed_inertial_errors: Option<AllowedInertialReport>,
 }
 
 /// The torques along a timed trajectory.
@@ -191,12 +199,28 @@ pub fn analyse(
     let mut out_points = Vec::new();
     for p in points {
         let q = p.branches[p.chosen].q.clone();
-        let torques = state_torques(chain, d, &mut ws, [&q, &zero, &zero])
-            .map_err(|e| Error::InvalidInput(format!("point '{}': dynamics: {e}", p.name)))?;
+        let at = |e: Error| Error::InvalidInput(format!("point '{}': dynamics: {e}", p.name));
+        let torques = state_torques(chain, d, &mut ws, [&q, &zero, &zero]).map_err(at)?;
+        let allowed_inertial_errors = d
+            .allowed_torque
+            .as_ref()
+            .map(|allowed| {
+                allowed_inertial_at(
+                    chain,
+                    &d.model,
+                    &mut ws,
+                    [&q, &zero, &zero],
+                    allowed,
+                    d.errors.as_ref(),
+                )
+                .map_err(|e| at(Error::InvalidInput(format!("allowed_torque: {e}"))))
+            })
+            .transpose()?;
         out_points.push(PointTorques {
             name: p.name.clone(),
             q,
             torques,
+            allowed_inertial_errors,
         });
     }
     let mut out_traj = Vec::new();

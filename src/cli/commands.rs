@@ -314,8 +314,7 @@ pub(crate) fn dynamics_cmd(args: &ChainArgs, d: &DynamicsArgs) -> Result<()> {
     if args.json {
         let mut v = report::dynamics::dynamics_json(&chain, &terms, errors.as_ref());
         if let Some(r) = &inverse {
-            v["allowed_inertial_errors"] =
-                report::dynamics::allowed_inertial_report_json(&chain, r);
+            v["allowed_inertial_errors"] = report::dynamics::allowed_inertial_report_json(r);
         }
         return print_json(&v);
     }

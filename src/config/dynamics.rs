@@ -7,7 +7,13 @@
 //!   errors:                         # optional: as a `chainacc dynamics --params` file
 //!     link2.mass: 2%                # MD-type: L.mass, L.com.x|y|z, L.inertia.ixx..iyz
 //!     joint2.origin.z: 0.2 mm       # geometric and joint: J.q, J.axis.*, J.origin.*, J.dh.*
+//!   allowed_torque: [2 N m, 1 N m, 0.5 N m]   # optional: one per joint (N for a prismatic one)
 //! ```
+//!
+//! With `allowed_torque`, every point also gets the allowed errors of the inertial parameters
+//! (held still there) by equal errors and equal effects: over the MD-type parameters of `errors`
+//! when it names some, else over every nonzero inertial parameter of the moving links
+//! ([`crate::dynamics::allowed_inertial`], as `chainacc dynamics --allowed-torque`).
 
 use super::LoadedConfig;
 use crate::analysis::dynamic::DynamicsSettings;
@@ -28,6 +34,10 @@ pub struct DynamicsConfig {
     /// joint (`joint2.q: 0.01 deg`, `joint2.origin.z: 0.5 mm`) ones, signed or as bounds.
     #[serde(default)]
     pub errors: Option<serde_yaml::Mapping>,
+    /// The allowed torque error of each joint (`N m`, `N` for a prismatic joint; bare numbers SI):
+    /// the allowed inertial-parameter errors at every point.
+    #[serde(default)]
+    pub allowed_torque: Option<Vec<crate::units::Quantity>>,
 }
 
 /// The validated section: the dynamic model (the chain's inertials; a link without an inertial
@@ -61,7 +71,17 @@ pub(super) fn resolve(cfg: &LoadedConfig, chain: &Chain) -> Result<Option<Dynami
         ),
         _ => None,
     };
-    Ok(Some(DynamicsSettings { model, errors }))
+    let allowed_torque = d
+        .allowed_torque
+        .as_ref()
+        .map(|v| crate::config::input::allowed_efforts_of(chain, v, "dynamics.allowed_torque"))
+        .transpose()
+        .map_err(|e| cfg.error(e.to_string()))?;
+    Ok(Some(DynamicsSettings {
+        model,
+        errors,
+        allowed_torque,
+    }))
 }
 
 /// `text` with every line outside the top-level `dynamics:` section blanked: the lines keep their

@@ -138,7 +138,14 @@ pub fn joint_values(
 /// );
 /// ```
 pub fn allowed_efforts(chain: &Chain, text: &str, what: &str) -> Result<Vec<f64>> {
-    let values = list_of_any_units(text, what)?;
+    allowed_efforts_of(chain, &list_of_any_units(text, what)?, what)
+}
+
+/// [`allowed_efforts`] from values already read (a config's list).
+///
+/// # Errors
+/// As [`allowed_efforts`].
+pub fn allowed_efforts_of(chain: &Chain, values: &[Quantity], what: &str) -> Result<Vec<f64>> {
     if values.len() != chain.dof() {
         return Err(Error::InvalidInput(format!(
             "{what}: {} values given for a chain of {} joints ({}); one per joint, N m for a \
@@ -151,7 +158,7 @@ pub fn allowed_efforts(chain: &Chain, text: &str, what: &str) -> Result<Vec<f64>
     chain
         .joints()
         .iter()
-        .zip(&values)
+        .zip(values)
         .map(|(j, q)| {
             let what = format!("{what} (joint '{}')", j.name);
             let v = q.to_si(Dimension::of_joint_effort(j.kind), &what)?;

@@ -17,6 +17,10 @@ use crate::model::Chain;
 use crate::tolerance::Method;
 
 /// The allowed inertial errors by both methods at one state.
+///
+/// In JSON (SI): `allowed_torque` and `torque_units` per joint, the `parameters` (name, unit,
+/// nominal), `left_out`, and per method (`equal_errors`, `equal_effects`) the allowed |error| of
+/// each parameter (`values`, null: unconstrained) and the joint that sets it (`binding_joint`).
 #[derive(Debug, Clone)]
 pub struct AllowedInertialReport {
     /// The parameters' nominal values (SI), in the order of the methods' parameters.
@@ -25,6 +29,57 @@ pub struct AllowedInertialReport {
     pub left_out: Vec<String>,
     /// The allowed errors by equal errors (scaled by the nominal values) and by equal effects.
     pub methods: Vec<AllowedInertialErrors>,
+    /// The chain's joint names, base to tip (the joints the torques are of).
+    pub joints: Vec<String>,
+    /// Each joint's torque unit: `N m` (rotational) or `N` (prismatic).
+    pub torque_units: Vec<&'static str>,
+}
+
+impl AllowedInertialReport {
+    /// The joint whose allowed torque sets the combined value of parameter `k` by `method` (the
+    /// smallest per-joint value), if any joint limits it.
+    pub fn binding_joint(method: &AllowedInertialErrors, k: usize) -> Option<usize> {
+        (0..method.per_joint.len())
+            .filter_map(|i| method.per_joint[i][k].value().map(|v| (i, v)))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .map(|(i, _)| i)
+    }
+
+    /// The report as JSON (see the type's docs); null when there is no method.
+    pub fn json(&self) -> serde_json::Value {
+        use serde_json::json;
+        let Some(first) = self.methods.first() else {
+            return serde_json::Value::Null;
+        };
+        let parameters: Vec<serde_json::Value> = first
+            .parameters
+            .iter()
+            .zip(&first.units)
+            .zip(&self.nominal)
+            .map(|((n, u), v)| json!({"name": n, "unit": u, "nominal": v}))
+            .collect();
+        let mut v = json!({
+            "allowed_torque": first.allowed_torque,
+            "torque_units": self.torque_units,
+            "parameters": parameters,
+            "left_out": self.left_out,
+        });
+        for a in &self.methods {
+            let values: Vec<Option<f64>> = a.combined.iter().map(|c| c.value()).collect();
+            let joints: Vec<Option<&str>> = (0..a.parameters.len())
+                .map(|k| Self::binding_joint(a, k).map(|i| self.joints[i].as_str()))
+                .collect();
+            v[a.method.name().replace('-', "_")] =
+                json!({"values": values, "binding_joint": joints});
+        }
+        v
+    }
+}
+
+impl serde::Serialize for AllowedInertialReport {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        self.json().serialize(s)
+    }
 }
 
 /// Whether the nominal value of `p` is 0 up to round-off (the products of inertia of a URDF
@@ -106,5 +161,11 @@ pub fn allowed_inertial_at(
         nominal: parameters.iter().map(|p| p.nominal(chain)).collect(),
         left_out,
         methods,
+        joints: chain.joints().iter().map(|j| j.name.clone()).collect(),
+        torque_units: chain
+            .joints()
+            .iter()
+            .map(|j| if j.kind.is_rotational() { "N m" } else { "N" })
+            .collect(),
     })
 }

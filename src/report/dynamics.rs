@@ -316,15 +316,6 @@ pub fn allowed_inertial_text(a: &AllowedInertialErrors) -> String {
     out + &table(&rows, 2)
 }
 
-/// The joint whose allowed torque sets the combined value of parameter `k` (the smallest
-/// per-joint value), if any joint limits it.
-fn binding_joint(a: &AllowedInertialErrors, k: usize) -> Option<usize> {
-    (0..a.per_joint.len())
-        .filter_map(|i| a.per_joint[i][k].value().map(|v| (i, v)))
-        .min_by(|x, y| x.1.total_cmp(&y.1))
-        .map(|(i, _)| i)
-}
-
 fn allowed_value(v: Option<f64>) -> String {
     v.map_or("unconstrained".to_string(), |v| format!("{v:.6e}"))
 }
@@ -346,6 +337,30 @@ pub fn allowed_inertial_report_text(chain: &Chain, r: &AllowedInertialReport) ->
         torques.join(", "),
         first.parameters.len()
     );
+    out += &table(&allowed_inertial_rows(r), 2);
+    let _ = writeln!(out, "  ({})", ALLOWED_INERTIAL_NOTE);
+    if !r.left_out.is_empty() {
+        let _ = writeln!(
+            out,
+            "  left out (nominal value 0 up to round-off, so no relative error): {}",
+            r.left_out.join(", ")
+        );
+    }
+    out
+}
+
+/// What the allowed inertial errors are (below their table).
+pub(crate) const ALLOWED_INERTIAL_NOTE: &str = "first order, at this state; equal errors: every \
+    parameter the same relative error (scale factors the nominal values); equal effects: every \
+    parameter the same share of the torque error; each the smallest over the joints, 'set by' the \
+    joint that binds";
+
+/// The table of the allowed inertial errors: a header, then per parameter its name, nominal
+/// value, per method the allowed |error| and the joint that sets it, and its unit.
+pub(crate) fn allowed_inertial_rows(r: &AllowedInertialReport) -> Vec<Vec<String>> {
+    let Some(first) = r.methods.first() else {
+        return Vec::new();
+    };
     let mut head = vec!["parameter".to_string(), "nominal".into()];
     for a in &r.methods {
         head.push(a.method.words().into());
@@ -357,53 +372,18 @@ pub fn allowed_inertial_report_text(chain: &Chain, r: &AllowedInertialReport) ->
         let mut row = vec![p.clone(), format!("{:.6e}", r.nominal[k])];
         for a in &r.methods {
             row.push(allowed_value(a.combined[k].value()));
-            row.push(binding_joint(a, k).map_or("-".into(), |i| chain.joints()[i].name.clone()));
+            row.push(
+                AllowedInertialReport::binding_joint(a, k)
+                    .map_or("-".into(), |i| r.joints[i].clone()),
+            );
         }
         row.push(first.units[k].to_string());
         rows.push(row);
     }
-    out += &table(&rows, 2);
-    let _ = writeln!(
-        out,
-        "  (first order, at this state; equal errors: every parameter the same relative error \
-         (scale factors the nominal values); equal effects: every parameter the same share of the \
-         torque error; each the smallest over the joints, 'set by' the joint that binds)"
-    );
-    if !r.left_out.is_empty() {
-        let _ = writeln!(
-            out,
-            "  left out (nominal value 0 up to round-off, so no relative error): {}",
-            r.left_out.join(", ")
-        );
-    }
-    out
+    rows
 }
 
-/// The allowed inertial errors as JSON (SI): the parameters (name, unit, nominal) and per method
-/// the allowed |error| of each (null: unconstrained) and the joint that sets it.
-pub fn allowed_inertial_report_json(chain: &Chain, r: &AllowedInertialReport) -> Value {
-    let Some(first) = r.methods.first() else {
-        return Value::Null;
-    };
-    let parameters: Vec<Value> = first
-        .parameters
-        .iter()
-        .zip(&first.units)
-        .zip(&r.nominal)
-        .map(|((n, u), v)| json!({"name": n, "unit": u, "nominal": v}))
-        .collect();
-    let mut v = json!({
-        "allowed_torque": first.allowed_torque,
-        "torque_units": (0..chain.dof()).map(|i| torque_unit(chain, i)).collect::<Vec<_>>(),
-        "parameters": parameters,
-        "left_out": r.left_out,
-    });
-    for a in &r.methods {
-        let values: Vec<Option<f64>> = a.combined.iter().map(|c| c.value()).collect();
-        let joints: Vec<Option<&str>> = (0..a.parameters.len())
-            .map(|k| binding_joint(a, k).map(|i| chain.joints()[i].name.as_str()))
-            .collect();
-        v[a.method.name().replace('-', "_")] = json!({"values": values, "binding_joint": joints});
-    }
-    v
+/// The allowed inertial errors as JSON (SI): [`AllowedInertialReport::json`].
+pub fn allowed_inertial_report_json(r: &AllowedInertialReport) -> Value {
+    r.json()
 }

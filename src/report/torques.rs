@@ -75,6 +75,27 @@ fn turning_rows(turning: &[Turning]) -> Vec<Vec<String>> {
     rows
 }
 
+/// The line above a point's allowed inertial errors: the allowed torque errors they are for.
+fn allowed_inertial_heading(
+    r: &crate::dynamics::allowed_inertial::AllowedInertialReport,
+) -> String {
+    let torques: Vec<String> = r
+        .methods
+        .first()
+        .map(|m| {
+            m.allowed_torque
+                .iter()
+                .zip(&r.torque_units)
+                .map(|(t, u)| format!("{t} {u}"))
+                .collect()
+        })
+        .unwrap_or_default();
+    format!(
+        "  allowed inertial-parameter errors for allowed torque errors {}:\n",
+        torques.join(", ")
+    )
+}
+
 fn joint_names(a: &Analysis) -> Vec<String> {
     a.chain.joints.clone()
 }
@@ -99,6 +120,18 @@ pub fn summary_text(a: &Analysis) -> String {
     for p in &d.points {
         let _ = writeln!(out, "point {}: held still (gravity torques)", p.name);
         out += &table(&state_rows(&names, &d.torque_units, &p.torques), 2);
+        if let Some(r) = &p.allowed_inertial_errors {
+            out += &allowed_inertial_heading(r);
+            out += &table(&super::dynamics::allowed_inertial_rows(r), 2);
+            let _ = writeln!(out, "  ({})", super::dynamics::ALLOWED_INERTIAL_NOTE);
+            if !r.left_out.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "  left out (nominal value 0 up to round-off): {}",
+                    r.left_out.join(", ")
+                );
+            }
+        }
     }
     for t in &d.trajectories {
         let _ = writeln!(
@@ -278,6 +311,27 @@ pub(crate) fn html(a: &Analysis, out: &mut String) {
             &state_rows(&names, &d.torque_units, &p.torques),
             |_| None,
         );
+        if let Some(r) = &p.allowed_inertial_errors {
+            let _ = writeln!(
+                out,
+                "<p>{}</p>",
+                super::html::escape(allowed_inertial_heading(r).trim())
+            );
+            super::html::rows_table(out, &super::dynamics::allowed_inertial_rows(r), |_| None);
+            let _ = writeln!(
+                out,
+                "<p class=\"note\">{}{}</p>",
+                super::html::escape(super::dynamics::ALLOWED_INERTIAL_NOTE),
+                if r.left_out.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        "; left out (nominal value 0): {}",
+                        super::html::escape(&r.left_out.join(", "))
+                    )
+                }
+            );
+        }
     }
     for t in &d.trajectories {
         let _ = writeln!(
