@@ -6,19 +6,34 @@
 //! - [`KEPT_SAMPLES`] evenly spaced samples (and the last one);
 //! - in each of [`FIGURE_BUCKETS`] equal stretches of the path, the samples holding the minimum and
 //!   the maximum of every plotted quantity (each joint value, each allowed joint error per method
-//!   and row and for all rows at once) and of the condition number, so that no narrow dip (near a
-//!   singularity) disappears from a figure and every reported extreme is a kept sample;
-//! - the samples the warnings name (the first near-singular one, ...).
+//!   and row and for all rows at once, the condition number, and for a timed trajectory each
+//!   component and the magnitude of the tool's velocity, angular velocity, acceleration and
+//!   angular acceleration), so that no narrow dip (near a singularity) disappears from a figure
+//!   and every reported extreme is a kept sample;
+//! - the samples the warnings name (the first near-singular one, ...) and those the motion peaks
+//!   name.
+//!
+//! A timed trajectory is timed once up front ([`crate::kinematics::schedule::timing`], from the
+//! path and the first sample's joint values); each block then gets its motion (in parallel, as
+//! [`crate::analysis::motion`] does on the whole path) and the motion peaks are running
+//! reductions ([`RunningPeaks`]). A timed tool-point path of a redundant chain (the minimum-norm
+//! path, [`crate::kinematics::motion::minimum_norm_path`]) is integrated block after block from
+//! the last configuration of the block before. The timing summary and the kept samples equal
+//! those of the in-memory analysis.
 //!
 //! A trajectory of at most [`KEPT_SAMPLES`] samples is never streamed: it keeps every sample.
-//! Streaming applies to untimed trajectories without `geometric_errors:`, `all_branches` or
-//! certification (those need every sample at once); they stay limited to
+//! Streaming applies to trajectories, timed or not, without `geometric_errors:` (its turning
+//! values and allowed rates are not yet reductions over blocks), `all_branches` (every branch
+//! followed along the whole path) or certification, and to timed ones only without `dynamics:`
+//! (its torques and their turning values take every sample); those stay in memory, limited to
 //! [`MAX_IN_MEMORY_SAMPLES`].
 
+use crate::analysis::motion::{self, RunningPeaks};
 use crate::analysis::path_stats::PathStats;
 use crate::analysis::result::{Sample, TrajectoryAnalysis};
 use crate::analysis::settings::{Settings, TrajectorySpec};
 use crate::error::{Error, Result};
+use crate::kinematics;
 use crate::kinematics::ik::IkSolution;
 use crate::kinematics::trajectory::{self, PathSpec};
 use crate::model::Chain;
@@ -33,8 +48,8 @@ pub const KEPT_SAMPLES: usize = 1_000;
 /// the maximum of every plotted quantity are kept.
 pub const FIGURE_BUCKETS: usize = 250;
 
-/// The most samples of a trajectory that is not streamed (timed, with geometric errors, all
-/// branches or certification): those keep every sample in memory.
+/// The most samples of a trajectory that is not streamed (with geometric errors, all branches or
+/// certification, or timed with dynamics): those keep every sample in memory.
 pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
 
 /// Samples computed at once (rounded up to whole figure buckets).
@@ -66,22 +81,24 @@ impl SampleSink for Discard {
     }
 }
 
-/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, untimed, without
-/// geometric errors, all branches or certification.
+/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, without geometric
+/// errors, all branches or certification, and if timed without dynamics.
 pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
     t.samples > KEPT_SAMPLES && streamable(t, settings)
 }
 
-/// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason.
+/// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason (these
+/// stay in memory: `all_branches` follows every branch along the whole path, certification and
+/// `geometric_errors:` need every sample at once, as do the torques of `dynamics:`).
 pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'static str> {
-    if t.timing.is_some() {
-        Some("a timed trajectory")
-    } else if settings.geometric.is_some() {
+    if settings.geometric.is_some() {
         Some("a trajectory with geometric_errors")
     } else if t.all_branches {
         Some("a trajectory with all_branches")
     } else if settings.certify {
         Some("a certified trajectory")
+    } else if t.timing.is_some() && settings.dynamics.is_some() {
+        Some("a timed trajectory with dynamics")
     } else {
         None
     }
@@ -93,7 +110,7 @@ fn streamable(t: &TrajectorySpec, settings: &Settings) -> bool {
 
 /// Analyses trajectory `t` block by block, handing every sample to `sink` in path order, and
 /// keeps the samples listed in the [module docs](self). The kept samples, the warnings, the
-/// largest step and the conditioning equal those of
+/// largest step, the conditioning and the timing summary equal those of
 /// [`crate::analysis::trajectory::analyse_trajectory`] on the same trajectory.
 ///
 /// # Errors
@@ -110,21 +127,34 @@ pub fn analyse_streamed(
     let mut keeper = Keeper::new(total);
     let block = BLOCK.div_ceil(keeper.bucket) * keeper.bucket;
     let mut stats = PathStats::default();
+    let mut peaks = RunningPeaks::default();
     let mut prev_p: Option<Vector3<f64>> = None;
     let mut s_acc = 0.0;
     // The IK of block b + 1 (sequential: each sample is warm-started from the one before) runs
-    // beside the allowed errors, the CSV rows and the kept samples of block b.
-    let mut next = Some(block_ik(chain, t, settings, 0, block, None).map_err(err)?);
+    // beside the allowed errors, the motion, the CSV rows and the kept samples of block b.
+    let first = block_ik(chain, t, settings, 0, block, None).map_err(err)?;
+    // The timing, once, from the first sample's joint values (as the in-memory analysis).
+    let timing = match (&t.timing, first.2.first()) {
+        (Some(spec), Some(q0)) => Some((
+            spec,
+            motion::schedule_of(chain, t, spec, &q0.q, &settings.ik).map_err(err)?,
+        )),
+        _ => None,
+    };
+    let mut next = Some(first);
     for start in (0..total).step_by(block) {
         let Some((waypoints, positions, solutions)) = next.take() else {
             break;
         };
         let following = start + block;
         let last = solutions.last().cloned();
+        let last_u = waypoints.last().map_or(0.0, |w| w.u);
         let (ik, done) = rayon::join(
             || {
-                (following < total)
-                    .then(|| block_ik(chain, t, settings, following, block, last.as_ref()))
+                (following < total).then(|| {
+                    let prev = last.as_ref().map(|l| (l, last_u));
+                    block_ik(chain, t, settings, following, block, prev)
+                })
             },
             || -> Result<()> {
                 // The path length as trajectory::arc_length sums it over the whole path.
@@ -138,13 +168,19 @@ pub fn analyse_streamed(
                         s_acc
                     })
                     .collect();
-                let samples = super::trajectory::samples_along(
+                let mut samples = super::trajectory::samples_along(
                     chain, start, &waypoints, &positions, &solutions, &s, settings,
                 )
                 .map_err(err)?;
+                if let Some((_, timing)) = &timing {
+                    motion::add_motion(chain, t, timing, &waypoints, &mut samples).map_err(err)?;
+                    peaks.add(&samples);
+                }
                 stats.add(chain, t.kind, &samples);
                 sink.samples(&samples)?;
-                keeper.add(start, samples, &stats.named_samples());
+                let mut named = stats.named_samples();
+                named.extend(peaks.candidates());
+                keeper.add(start, samples, &named);
                 Ok(())
             },
         );
@@ -164,7 +200,8 @@ pub fn analyse_streamed(
         warnings: stats.warnings(t.kind),
         branch_table: Vec::new(),
         best_branch: None,
-        timing: None,
+        timing: timing
+            .map(|(spec, timing)| motion::summary(chain, t, spec, &timing, peaks.peaks())),
         turning: Vec::new(),
         rate_minima: Vec::new(),
         conditioning: stats.conditioning,
@@ -179,15 +216,16 @@ type BlockIk = (
 );
 
 /// The waypoints of samples `start..start + block` of `t` (clipped to the path), their tool
-/// points and joint values: IK warm-started from `prev` (the sample before `start`) along a
-/// Cartesian path, the given joint values along a joint-space one.
+/// points and joint values: along a Cartesian path IK warm-started from `prev` (the solution at
+/// the sample before `start`, and its path parameter), or for a timed path of a redundant chain
+/// the minimum-norm path continued from it; the given joint values along a joint-space one.
 fn block_ik(
     chain: &Chain,
     t: &TrajectorySpec,
     settings: &Settings,
     start: usize,
     block: usize,
-    prev: Option<&IkSolution>,
+    prev: Option<(&IkSolution, f64)>,
 ) -> Result<BlockIk> {
     let total = t.samples;
     let range = start..(start + block).min(total);
@@ -195,8 +233,20 @@ fn block_ik(
     let (positions, solutions) = match &t.path {
         PathSpec::Cartesian(_) => {
             let targets = super::trajectory::targets_of(&waypoints);
-            let sols =
-                trajectory::follow_from(chain, &targets, prev, start, &t.choice, &settings.ik)?;
+            let sols = if t.timing.is_some() && kinematics::motion::uses_minimum_norm(chain) {
+                motion::minimum_norm_block(
+                    chain,
+                    t,
+                    start,
+                    &waypoints,
+                    &targets[0],
+                    prev,
+                    &settings.ik,
+                )?
+            } else {
+                let prev = prev.map(|(sol, _)| sol);
+                trajectory::follow_from(chain, &targets, prev, start, &t.choice, &settings.ik)?
+            };
             (targets, sols)
         }
         PathSpec::Joint(_) => super::trajectory::given_joints(chain, &waypoints),
@@ -254,7 +304,9 @@ impl Keeper {
 }
 
 /// The plotted (and reported) quantities of a sample: joint values, allowed joint errors per
-/// method, row and all rows at once, the condition number; `None` where undefined.
+/// method, row and all rows at once, the condition number, and for a timed trajectory the
+/// components and magnitudes of the tool's velocity, angular velocity, acceleration and angular
+/// acceleration; `None` where undefined.
 fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
     let q = s.q.iter().map(|&v| Some(v));
     let tol = s.tolerances.iter().flat_map(|t| {
@@ -268,7 +320,22 @@ fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
         .tolerances
         .first()
         .map(|t| t.conditioning.condition_number);
-    q.chain(tol).chain(cond)
+    // The motion figure's curves: each component and the magnitude of the four vectors.
+    let motion = s.motion.iter().flat_map(|m| {
+        let tool = &m.tool;
+        [
+            tool.velocity,
+            tool.angular_velocity,
+            tool.acceleration,
+            tool.angular_acceleration,
+        ]
+        .into_iter()
+        .flat_map(|v| {
+            let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            [v[0], v[1], v[2], norm].map(Some)
+        })
+    });
+    q.chain(tol).chain(cond).chain(motion)
 }
 
 /// Within `chunk`, the indices of the first minimum and the last maximum of every quantity.

@@ -240,6 +240,27 @@ pub fn minimum_norm_path(
     start: &[f64],
     options: &IkOptions,
 ) -> Result<Vec<IkSolution>> {
+    let from = stations.first().copied().unwrap_or(0.0);
+    minimum_norm_path_from(chain, geometry, (0, from), stations, start, options)
+}
+
+/// The minimum-norm path of [`minimum_norm_path`] continued: from `start`, the configuration at
+/// path length `from.1` (m; the last station of an earlier call, or the first station), through
+/// `stations` (numbered from `from.0` in the errors). Continuing from the last solution of a call
+/// on the stations before gives, bit for bit, what one call on all of them gives (a long path is
+/// integrated block by block, [`crate::analysis::stream`]).
+///
+/// # Errors
+/// As [`minimum_norm_path`]; a first station before `from.1`.
+pub fn minimum_norm_path_from(
+    chain: &Chain,
+    geometry: &PathGeometry,
+    from: (usize, f64),
+    stations: &[f64],
+    start: &[f64],
+    options: &IkOptions,
+) -> Result<Vec<IkSolution>> {
+    let (first, from) = from;
     let not_cartesian = || {
         Error::InvalidInput(
             "the minimum-norm path follows a tool-point path, not a joint path".into(),
@@ -249,9 +270,10 @@ pub fn minimum_norm_path(
         return Err(not_cartesian());
     }
     let mut q = start.to_vec();
-    let mut s = stations.first().copied().unwrap_or(0.0);
+    let mut s = from;
     let mut out = Vec::with_capacity(stations.len());
     for (k, &target) in stations.iter().enumerate() {
+        let k = first + k;
         if target < s {
             return Err(Error::InvalidInput(format!(
                 "station {k} at s = {target} comes before the previous one"

@@ -220,9 +220,10 @@ pub fn write_analysis(
             path: dir.to_path_buf(),
             source,
         })?;
-        let name = format!("{}.csv", settings.trajectories[i].name);
+        let t = &settings.trajectories[i];
+        let name = format!("{}.csv", t.name);
         remove_stale_temporaries(dir, &[&name]);
-        let layout = super::trajectory_csv::CsvLayout::streamed(&head);
+        let layout = super::trajectory_csv::CsvLayout::streamed(&head, t.timing.is_some());
         let sink =
             super::trajectory_csv::CsvSink::new(layout, Staged::new(dir, &name), done.clone())?;
         Ok(Box::new(sink))

@@ -37,10 +37,11 @@ impl CsvLayout {
         Self::new(a, certified, timed)
     }
 
-    /// The layout of a streamed trajectory of `a` (never certified nor timed: see
-    /// [`crate::analysis::stream`]); `a` needs no trajectory ([`Analysis::head`]).
-    pub(crate) fn streamed(a: &Analysis) -> Self {
-        Self::new(a, vec![false; a.methods.len()], false)
+    /// The layout of a streamed trajectory of `a` (never certified: see
+    /// [`crate::analysis::stream`]), with the motion columns when it is `timed`; `a` needs no
+    /// trajectory ([`Analysis::head`]).
+    pub(crate) fn streamed(a: &Analysis, timed: bool) -> Self {
+        Self::new(a, vec![false; a.methods.len()], timed)
     }
 
     fn new(a: &Analysis, certified: Vec<bool>, timed: bool) -> Self {
