@@ -36,6 +36,16 @@ fn point(v: &Value) -> &Value {
     &v["analysis"]["dynamics"]["points"][0]
 }
 
+/// The names of the parameters of an `allowed_inertial_errors` block.
+fn parameter_names(block: &Value) -> Vec<String> {
+    block["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap().to_string())
+        .collect()
+}
+
 const ERRORS: &str = "  errors:\n    link2.mass: 2%\n    link3.mass: 2%\n    link3.com.y: 5 mm\n";
 
 fn allowed_line() -> String {
@@ -48,12 +58,7 @@ fn allowed_errors_reach_the_allowed_torque_through_the_forward_model() {
     let v = analyze_json(&config(dir.path(), ERRORS, &allowed_line()));
     let a = &point(&v)["allowed_inertial_errors"];
     assert_eq!(f64s(&a["allowed_torque"]), ALLOWED);
-    let names: Vec<String> = a["parameters"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["name"].as_str().unwrap().to_string())
-        .collect();
+    let names = parameter_names(a);
     // The MD-type parameters of `errors`, in their order.
     assert_eq!(names, ["link2.mass", "link3.mass", "link3.com.y"]);
     let joints: Vec<String> = v["analysis"]["chain"]["joints"]
@@ -169,14 +174,9 @@ fn without_errors_every_nonzero_inertial_parameter_and_the_reports_show_them() {
     let v: Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     let a = &point(&v)["allowed_inertial_errors"];
-    let names: Vec<&str> = a["parameters"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["name"].as_str().unwrap())
-        .collect();
+    let names = parameter_names(a);
     for n in ["link1.mass", "link2.mass", "link3.mass", "link3.com.y"] {
-        assert!(names.contains(&n), "{names:?}");
+        assert!(names.iter().any(|x| x == n), "{names:?}");
     }
     assert!(text.contains(
         "allowed inertial-parameter errors for allowed torque errors 0.5 N m, 1 N m, 0.2 N m"
@@ -188,7 +188,7 @@ fn without_errors_every_nonzero_inertial_parameter_and_the_reports_show_them() {
         let e = a["equal_errors"]["values"][k].as_f64().unwrap();
         let row = text
             .lines()
-            .find(|l| l.split_whitespace().next() == Some(n))
+            .find(|l| l.split_whitespace().next() == Some(n.as_str()))
             .unwrap_or_else(|| panic!("no row for {n}"));
         assert!(row.contains(&format!("{e:.6e}")), "{row}");
     }
