@@ -208,7 +208,7 @@ fn timed_with_dynamics_or_geometric_errors_stays_in_memory_and_limited() {
         ("dynamics: {}\n", "a timed trajectory with dynamics"),
         (
             "geometric_errors: { parameters: { joint2.q: 0.01 deg } }\n",
-            "a trajectory with geometric_errors",
+            "a timed trajectory with geometric_errors",
         ),
     ] {
         let text = format!("{}{extra}", over.text);

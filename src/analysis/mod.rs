@@ -27,6 +27,7 @@ pub mod motion_errors;
 pub mod path_stats;
 pub mod point;
 pub mod result;
+pub mod running_errors;
 pub mod settings;
 pub mod stream;
 pub mod trajectory;

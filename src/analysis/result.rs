@@ -382,4 +382,11 @@ impl TrajectoryAnalysis {
     pub fn reduced(&self) -> bool {
         self.samples_kept < self.samples_total
     }
+
+    /// Sample `index` of the trajectory (by [`Sample::index`]), if it is kept (every sample is,
+    /// unless the trajectory was streamed).
+    pub fn sample(&self, index: usize) -> Option<&Sample> {
+        let k = self.samples.partition_point(|s| s.index < index);
+        self.samples.get(k).filter(|s| s.index == index)
+    }
 }

@@ -8,10 +8,12 @@
 //!   the maximum of every plotted quantity (each joint value, each allowed joint error per method
 //!   and row and for all rows at once, the condition number, and for a timed trajectory each
 //!   component and the magnitude of the tool's velocity, angular velocity, acceleration and
-//!   angular acceleration), so that no narrow dip (near a singularity) disappears from a figure
-//!   and every reported extreme is a kept sample;
-//! - the samples the warnings name (the first near-singular one, ...) and those the motion peaks
-//!   name.
+//!   angular acceleration, and with `geometric_errors:` the pose-error figure's bounds `|d|`,
+//!   `|delta|` (worst case, 3 sigma, exact) and signed components `dx .. drz`), so that no
+//!   narrow dip (near a singularity) disappears from a figure and every reported extreme is a
+//!   kept sample;
+//! - the samples the warnings name (the first near-singular one, ...), those the motion peaks
+//!   name and those the turning values (eq. 58) name.
 //!
 //! A timed trajectory is timed once up front ([`crate::kinematics::schedule::timing`], from the
 //! path and the first sample's joint values); each block then gets its motion (in parallel, as
@@ -21,16 +23,21 @@
 //! the last configuration of the block before. The timing summary and the kept samples equal
 //! those of the in-memory analysis.
 //!
+//! An untimed trajectory with `geometric_errors:` gets its pose errors per sample in each block
+//! (as in memory), and its turning values are a running reduction ([`RunningTurning`], the same
+//! first-on-a-tie rule); its `<name>_geometric.csv` is streamed beside its CSV (by the sink).
+//!
 //! A trajectory of at most [`KEPT_SAMPLES`] samples is never streamed: it keeps every sample.
-//! Streaming applies to trajectories, timed or not, without `geometric_errors:` (its turning
-//! values and allowed rates are not yet reductions over blocks), `all_branches` (every branch
-//! followed along the whole path) or certification, and to timed ones only without `dynamics:`
-//! (its torques and their turning values take every sample); those stay in memory, limited to
-//! [`MAX_IN_MEMORY_SAMPLES`].
+//! Streaming applies to trajectories without `all_branches` (every branch followed along the
+//! whole path) or certification, and to timed ones only without `geometric_errors:` (their
+//! velocity and acceleration errors, allowed rates and rate minima are not yet reductions over
+//! blocks) or `dynamics:` (its torques and their turning values take every sample); those stay
+//! in memory, limited to [`MAX_IN_MEMORY_SAMPLES`].
 
 use crate::analysis::motion::{self, RunningPeaks};
 use crate::analysis::path_stats::PathStats;
 use crate::analysis::result::{Sample, TrajectoryAnalysis};
+use crate::analysis::running_errors::RunningTurning;
 use crate::analysis::settings::{Settings, TrajectorySpec};
 use crate::error::{Error, Result};
 use crate::kinematics;
@@ -48,8 +55,8 @@ pub const KEPT_SAMPLES: usize = 1_000;
 /// the maximum of every plotted quantity are kept.
 pub const FIGURE_BUCKETS: usize = 250;
 
-/// The most samples of a trajectory that is not streamed (with geometric errors, all branches or
-/// certification, or timed with dynamics): those keep every sample in memory.
+/// The most samples of a trajectory that is not streamed (with all branches or certification, or
+/// timed with geometric errors or dynamics): those keep every sample in memory.
 pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
 
 /// Samples computed at once (rounded up to whole figure buckets).
@@ -81,18 +88,20 @@ impl SampleSink for Discard {
     }
 }
 
-/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, without geometric
-/// errors, all branches or certification, and if timed without dynamics.
+/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, without all branches
+/// or certification, and if timed without geometric errors or dynamics.
 pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
     t.samples > KEPT_SAMPLES && streamable(t, settings)
 }
 
 /// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason (these
-/// stay in memory: `all_branches` follows every branch along the whole path, certification and
-/// `geometric_errors:` need every sample at once, as do the torques of `dynamics:`).
+/// stay in memory: `all_branches` follows every branch along the whole path, certification needs
+/// every sample at once, as do a timed trajectory's motion errors and allowed rates of
+/// `geometric_errors:` and the torques of `dynamics:`; an untimed one with `geometric_errors:`
+/// streams).
 pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'static str> {
-    if settings.geometric.is_some() {
-        Some("a trajectory with geometric_errors")
+    if settings.geometric.is_some() && t.timing.is_some() {
+        Some("a timed trajectory with geometric_errors")
     } else if t.all_branches {
         Some("a trajectory with all_branches")
     } else if settings.certify {
@@ -110,7 +119,7 @@ fn streamable(t: &TrajectorySpec, settings: &Settings) -> bool {
 
 /// Analyses trajectory `t` block by block, handing every sample to `sink` in path order, and
 /// keeps the samples listed in the [module docs](self). The kept samples, the warnings, the
-/// largest step, the conditioning and the timing summary equal those of
+/// largest step, the conditioning, the timing summary and the turning values equal those of
 /// [`crate::analysis::trajectory::analyse_trajectory`] on the same trajectory.
 ///
 /// # Errors
@@ -128,6 +137,7 @@ pub fn analyse_streamed(
     let block = BLOCK.div_ceil(keeper.bucket) * keeper.bucket;
     let mut stats = PathStats::default();
     let mut peaks = RunningPeaks::default();
+    let mut turning = RunningTurning::default();
     let mut prev_p: Option<Vector3<f64>> = None;
     let mut s_acc = 0.0;
     // The IK of block b + 1 (sequential: each sample is warm-started from the one before) runs
@@ -176,10 +186,14 @@ pub fn analyse_streamed(
                     motion::add_motion(chain, t, timing, &waypoints, &mut samples).map_err(err)?;
                     peaks.add(&samples);
                 }
+                if settings.geometric.is_some() {
+                    turning.add(&samples);
+                }
                 stats.add(chain, t.kind, &samples);
                 sink.samples(&samples)?;
                 let mut named = stats.named_samples();
                 named.extend(peaks.candidates());
+                named.extend(turning.candidates());
                 keeper.add(start, samples, &named);
                 Ok(())
             },
@@ -202,7 +216,7 @@ pub fn analyse_streamed(
         best_branch: None,
         timing: timing
             .map(|(spec, timing)| motion::summary(chain, t, spec, &timing, peaks.peaks())),
-        turning: Vec::new(),
+        turning: turning.turning(),
         rate_minima: Vec::new(),
         conditioning: stats.conditioning,
     })
@@ -335,7 +349,23 @@ fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
             [v[0], v[1], v[2], norm].map(Some)
         })
     });
-    q.chain(tol).chain(cond).chain(motion)
+    // The pose-error figure's curves: the bounds |d| and |delta| (worst case, 3 sigma, exact)
+    // and the signed first-order components dx .. drz.
+    let geometric = s.geometric.iter().flat_map(|g| {
+        let bounds = [
+            g.worst_case.position_norm,
+            g.worst_case.orientation_norm,
+            g.three_sigma_norms[0],
+            g.three_sigma_norms[1],
+            g.exact.position().norm(),
+            g.exact.orientation().norm(),
+        ];
+        bounds
+            .into_iter()
+            .chain(g.linear.0.iter().copied())
+            .map(Some)
+    });
+    q.chain(tol).chain(cond).chain(motion).chain(geometric)
 }
 
 /// Within `chunk`, the indices of the first minimum and the last maximum of every quantity.

@@ -7,7 +7,7 @@ use super::errors::{ErrorUnits, inverse_text, parameter_rows, pose_rows, share_r
 use super::plot::{Dash, Figure, Panel, Series, WIDTH, joint_color, turning_markers};
 use super::tables::{Ctx, table};
 use crate::analysis::geometric::GeometricResult;
-use crate::analysis::{Analysis, PointAnalysis, TrajectoryAnalysis};
+use crate::analysis::{Analysis, PointAnalysis, Sample, TrajectoryAnalysis};
 use crate::error::{Error, Result};
 use crate::errors::direct::Share;
 use crate::units::AngleUnit;
@@ -101,37 +101,59 @@ pub(crate) fn trajectory_line(c: &Ctx, t: &TrajectoryAnalysis) -> Option<String>
 }
 
 /// The CSV of a trajectory's geometric errors (SI): per sample the path parameter and length,
-/// then linear, exact, worst-case and 3-sigma `d_x .. delta_z` and the lengths.
+/// then linear, exact, worst-case and 3-sigma `d_x .. delta_z` and the lengths (of a streamed
+/// trajectory, written while it is analysed: [`GeometricRows`]).
 pub fn trajectory_csv(t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut h = vec!["u".to_string(), "s_m".into()];
-    let comps = ["dx_m", "dy_m", "dz_m", "drx_rad", "dry_rad", "drz_rad"];
-    for model in ["linear", "exact", "worstcase", "threesigma"] {
-        h.extend(comps.iter().map(|c| format!("{model}_{c}")));
-        h.push(format!("{model}_norm_d_m"));
-        h.push(format!("{model}_norm_delta_rad"));
+    use super::trajectory_csv::Rows as _;
+    let mut out = GeometricRows.header()?;
+    GeometricRows.rows(&t.samples, &mut out);
+    Ok(out)
+}
+
+/// The lines of `<name>_geometric.csv`, one per sample with geometric errors (the only place that
+/// formats them, in memory or streamed).
+pub(crate) struct GeometricRows;
+
+impl super::trajectory_csv::Rows for GeometricRows {
+    fn header(&self) -> Result<Vec<u8>> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let mut h = vec!["u".to_string(), "s_m".into()];
+        let comps = ["dx_m", "dy_m", "dz_m", "drx_rad", "dry_rad", "drz_rad"];
+        for model in ["linear", "exact", "worstcase", "threesigma"] {
+            h.extend(comps.iter().map(|c| format!("{model}_{c}")));
+            h.push(format!("{model}_norm_d_m"));
+            h.push(format!("{model}_norm_delta_rad"));
+        }
+        let err = |e: csv::Error| Error::InvalidInput(format!("CSV: {e}"));
+        w.write_record(&h).map_err(err)?;
+        w.into_inner()
+            .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
     }
-    let err = |e: csv::Error| Error::InvalidInput(format!("CSV: {e}"));
-    w.write_record(&h).map_err(err)?;
-    for s in &t.samples {
-        let Some(g) = &s.geometric else { continue };
-        let mut r = vec![format!("{:.6}", s.u), format!("{}", s.s)];
-        let mut push = |e: &nalgebra::Vector6<f64>, n: [f64; 2]| {
-            r.extend(e.iter().map(|v| format!("{v:e}")));
-            r.extend(n.iter().map(|v| format!("{v:e}")));
-        };
-        let norms = |e: &crate::errors::PoseError| [e.position().norm(), e.orientation().norm()];
-        push(&g.linear.0, norms(&g.linear));
-        push(&g.exact.0, norms(&g.exact));
-        push(
-            &g.worst_case.rows.0,
-            [g.worst_case.position_norm, g.worst_case.orientation_norm],
-        );
-        push(&g.three_sigma.0, g.three_sigma_norms);
-        w.write_record(&r).map_err(err)?;
+
+    /// Numbers only (never quoted: the text the `csv` crate writes).
+    fn rows(&self, samples: &[Sample], out: &mut Vec<u8>) {
+        for s in samples {
+            let Some(g) = &s.geometric else { continue };
+            let mut r = super::trajectory_csv::Cells::new(out);
+            r.put(format_args!("{:.6}", s.u));
+            r.put(format_args!("{}", s.s));
+            let mut push = |e: &nalgebra::Vector6<f64>, n: [f64; 2]| {
+                for v in e.iter().chain(&n) {
+                    r.put(format_args!("{v:e}"));
+                }
+            };
+            let norms =
+                |e: &crate::errors::PoseError| [e.position().norm(), e.orientation().norm()];
+            push(&g.linear.0, norms(&g.linear));
+            push(&g.exact.0, norms(&g.exact));
+            push(
+                &g.worst_case.rows.0,
+                [g.worst_case.position_norm, g.worst_case.orientation_norm],
+            );
+            push(&g.three_sigma.0, g.three_sigma_norms);
+            out.push(b'\n');
+        }
     }
-    w.into_inner()
-        .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
 }
 
 /// The pose error along a trajectory against the path length: the bounds `|d|` and `|delta|`
@@ -201,7 +223,7 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
                 turning_markers(
                     r,
                     joint_color(0),
-                    |i| a.display.length(t.samples[i].s),
+                    |i| a.display.length(t.sample(i).map_or(f64::NAN, |s| s.s)),
                     |v| v * f,
                 )
             })
@@ -281,7 +303,7 @@ fn component_panel(a: &Analysis, t: &TrajectoryAnalysis, k: usize) -> Panel {
                         turning_markers(
                             r,
                             joint_color(i),
-                            |s| a.display.length(t.samples[s].s),
+                            |i| a.display.length(t.sample(i).map_or(f64::NAN, |s| s.s)),
                             |v| v * f,
                         )
                     })
@@ -404,7 +426,10 @@ pub fn files(a: &Analysis) -> Result<Vec<(String, Vec<u8>)>> {
         let Some(f) = trajectory_figure(a, t) else {
             continue;
         };
-        out.push((format!("{}_geometric.csv", t.name), trajectory_csv(t)?));
+        // A streamed trajectory's CSV is written while it is analysed (write_analysis).
+        if !t.reduced() {
+            out.push((format!("{}_geometric.csv", t.name), trajectory_csv(t)?));
+        }
         let r = f.render()?;
         out.push((format!("{}_pose_error.png", t.name), r.png));
         out.push((format!("{}_pose_error.svg", t.name), r.svg.into_bytes()));

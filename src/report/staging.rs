@@ -3,6 +3,7 @@
 //! on an error, every temporary file is removed. Also [`write_analysis`], which runs `analyze`
 //! with the CSV of long trajectories streamed straight into the output folder.
 
+use crate::analysis::stream::SampleSink;
 use crate::analysis::{self, Analysis, Settings};
 use crate::error::{Error, Result};
 use crate::model::Chain;
@@ -183,13 +184,25 @@ fn remove_stale_temporaries(dir: &Path, files: &[&str]) {
     }
 }
 
+/// Hands every block to each of its sinks in turn (a streamed trajectory's CSV files).
+struct Tee(Vec<Box<dyn SampleSink>>);
+
+impl SampleSink for Tee {
+    fn samples(&mut self, block: &[crate::analysis::Sample]) -> Result<()> {
+        self.0.iter_mut().try_for_each(|s| s.samples(block))
+    }
+    fn finish(&mut self) -> Result<()> {
+        self.0.iter_mut().try_for_each(|s| s.finish())
+    }
+}
+
 /// What [`write_analysis`] computed and wrote.
 #[derive(Debug)]
 pub struct Written {
     /// The analysis (a streamed trajectory with its kept samples only).
     pub analysis: Analysis,
-    /// The files built in memory, as [`super::output_files`] returns them (without the CSV of
-    /// streamed trajectories).
+    /// The files built in memory, as [`super::output_files`] returns them (without the CSV and
+    /// the `_geometric.csv` of streamed trajectories).
     pub files: Vec<(String, Vec<u8>)>,
     /// Every path written, the streamed CSV files last.
     pub paths: Vec<PathBuf>,
@@ -197,7 +210,8 @@ pub struct Written {
 
 /// Runs the analysis of `chain` with `settings` ([`analysis::run_streamed`]) and writes every
 /// output file into `dir`: the CSV of each streamed trajectory
-/// ([`crate::analysis::stream::streams`]) row block by row block while it is computed, so memory
+/// ([`crate::analysis::stream::streams`]), and with geometric errors its `_geometric.csv`, row
+/// block by row block while it is computed, so memory
 /// does not grow with its samples, and the other files ([`super::output_files`]) afterwards; all
 /// of them are renamed into place together ([`write_atomically_with`]), and an error (also in the
 /// middle of a stream) leaves none of the new files, not even a temporary one.
@@ -221,12 +235,33 @@ pub fn write_analysis(
             source,
         })?;
         let t = &settings.trajectories[i];
-        let name = format!("{}.csv", t.name);
-        remove_stale_temporaries(dir, &[&name]);
-        let layout = super::trajectory_csv::CsvLayout::streamed(&head, t.timing.is_some());
-        let sink =
-            super::trajectory_csv::CsvSink::new(layout, Staged::new(dir, &name), done.clone())?;
-        Ok(Box::new(sink))
+        let mut files: Vec<(String, Box<dyn super::trajectory_csv::Rows>)> = vec![(
+            format!("{}.csv", t.name),
+            Box::new(super::trajectory_csv::CsvLayout::streamed(
+                &head,
+                t.timing.is_some(),
+            )),
+        )];
+        if settings.geometric.is_some() {
+            files.push((
+                format!("{}_geometric.csv", t.name),
+                Box::new(super::geometric::GeometricRows),
+            ));
+        }
+        let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+        remove_stale_temporaries(dir, &names);
+        let sinks = files
+            .into_iter()
+            .map(|(name, rows)| {
+                let sink = super::trajectory_csv::CsvSink::new(
+                    rows,
+                    Staged::new(dir, &name),
+                    done.clone(),
+                )?;
+                Ok(Box::new(sink) as Box<dyn SampleSink>)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Box::new(Tee(sinks)))
     })
     .inspect_err(|_| {
         // The finished streams' temporary files first.
@@ -243,12 +278,15 @@ pub fn write_analysis(
             .lock()
             .map_err(|_| Error::InvalidInput("CSV: a writer panicked".into()))?,
     );
-    // In the settings' order, whatever order the trajectories finished in.
+    // In the settings' order, whatever order the trajectories finished in, each trajectory's
+    // own CSV before its geometric one.
     let order = |s: &Staged| {
-        settings
-            .trajectories
-            .iter()
-            .position(|t| s.path == dir.join(format!("{}.csv", t.name)))
+        settings.trajectories.iter().enumerate().find_map(|(i, t)| {
+            ["", "_geometric"]
+                .iter()
+                .position(|kind| s.path == dir.join(format!("{}{kind}.csv", t.name)))
+                .map(|k| (i, k))
+        })
     };
     staged.sort_by_key(order);
     let files = super::output_files(&analysis, config_name, config_text)?;

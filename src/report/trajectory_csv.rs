@@ -149,7 +149,7 @@ pub(crate) struct Cells<'a> {
 }
 
 impl<'a> Cells<'a> {
-    fn new(out: &'a mut Vec<u8>) -> Self {
+    pub(crate) fn new(out: &'a mut Vec<u8>) -> Self {
         Self { out, first: true }
     }
 
@@ -261,11 +261,32 @@ pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Cells) {
     }
 }
 
-/// Streams a trajectory's CSV into a file: the header first, then each block's rows, formatted
+/// The lines of a per-sample CSV file, as a streamed trajectory's sink writes them.
+pub(crate) trait Rows: Send + Sync {
+    /// The header line.
+    ///
+    /// # Errors
+    /// A CSV error.
+    fn header(&self) -> Result<Vec<u8>>;
+    /// Appends the lines of `samples` (those a file has no line for skipped) to `out`.
+    fn rows(&self, samples: &[Sample], out: &mut Vec<u8>);
+}
+
+impl Rows for CsvLayout {
+    fn header(&self) -> Result<Vec<u8>> {
+        header_bytes(self)
+    }
+    fn rows(&self, samples: &[Sample], out: &mut Vec<u8>) {
+        rows(self, samples, out);
+    }
+}
+
+/// Streams a per-sample CSV of a trajectory (its own, or one of the geometric report's) into a
+/// file: the header first, then each block's rows, formatted
 /// in parallel (formatting costs more than computing) and appended in path order by a writer
 /// thread (so that copying the text into the file overlaps the next block's work).
 pub(crate) struct CsvSink {
-    layout: CsvLayout,
+    layout: Box<dyn Rows>,
     /// The texts to append, in order; `None` once finished.
     texts: Option<std::sync::mpsc::SyncSender<Vec<Vec<u8>>>>,
     /// The writer thread: the file written and flushed, or the first write error.
@@ -280,7 +301,7 @@ impl CsvSink {
     /// A sink writing to the temporary file of `staged`, which joins `done` once every sample is
     /// written (and is removed if the stream stops before).
     pub(crate) fn new(
-        layout: CsvLayout,
+        layout: Box<dyn Rows>,
         staged: super::staging::Staged,
         done: std::sync::Arc<std::sync::Mutex<Vec<super::staging::Staged>>>,
     ) -> Result<Self> {
@@ -291,7 +312,7 @@ impl CsvSink {
         };
         let f = std::fs::File::create(&path).map_err(io)?;
         let mut file = std::io::BufWriter::with_capacity(1 << 20, f);
-        file.write_all(&header_bytes(&layout)?).map_err(io)?;
+        file.write_all(&layout.header()?).map_err(io)?;
         // Two blocks in flight at most: memory stays bounded when the disk is slow.
         let (texts, receive) = std::sync::mpsc::sync_channel::<Vec<Vec<u8>>>(2);
         let writer = std::thread::Builder::new()
@@ -357,7 +378,7 @@ impl SampleSink for CsvSink {
             .par_chunks(ROWS_PER_TASK)
             .map(|chunk| {
                 let mut out = Vec::new();
-                rows(&self.layout, chunk, &mut out);
+                self.layout.rows(chunk, &mut out);
                 out
             })
             .collect();

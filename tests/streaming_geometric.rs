@@ -1,0 +1,259 @@
+//! A long trajectory with `geometric_errors:`, streamed (`chainacc::analysis::stream`): the pose
+//! errors computed per block, the turning values (eq. 58) gathered as running reductions, the
+//! trajectory's CSV and `<name>_geometric.csv` written block by block. Against the same trajectory
+//! analysed in memory (`analyse_trajectory`, the turning values found by a scan of every sample):
+//! both CSV files are byte for byte the same, so are the turning values (and `_turning.csv`, and
+//! the summary's line of the geometric errors); the turning values are also checked against a scan
+//! of the streamed `_geometric.csv` itself; every kept sample is the in-memory sample of its index,
+//! every sample a turning value names is kept, and every column the pose-error figure plots has
+//! its smallest and largest value at a kept sample.
+
+use chainacc::analysis::stream::FIGURE_BUCKETS;
+use chainacc::analysis::{self, trajectory};
+use chainacc::config::{LoadedConfig, Source};
+use chainacc::report;
+
+/// The `geometric_errors:` section of the bundled R-R-R config.
+fn rrr_geometric_section() -> String {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/rrr.yaml")).unwrap();
+    let start = text.find("\ngeometric_errors:").expect("section") + 1;
+    let mut section = String::new();
+    // Its first line, then up to the next top-level key.
+    for (k, line) in text[start..].lines().enumerate() {
+        if k > 0 && line.starts_with(|c: char| c.is_ascii_alphabetic()) {
+            break;
+        }
+        section.push_str(line);
+        section.push('\n');
+    }
+    section
+}
+
+/// An R-R-R line through P0 (as the bundled AB), untimed, with the bundled geometric errors.
+fn rrr(samples: usize) -> LoadedConfig {
+    rrr_along(
+        "line: { from: [-0.5, 1.5, 1.5], to: [0.0, 1.5, 1.5] }\n    seed: [0.26, 0.64, -1.37]",
+        samples,
+    )
+}
+
+/// As [`rrr`], along `path` (its YAML).
+fn rrr_along(path: &str, samples: usize) -> LoadedConfig {
+    let yaml = format!(
+        "robot: {{ urdf: {}/robots/rrr.urdf }}\n\
+         allowed: {{ x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }}\n\
+         methods: [equal-errors, equal-effects]\n\
+         {}\
+         trajectories:\n  - name: AB\n    {path}\n    samples: {samples}\n",
+        env!("CARGO_MANIFEST_DIR"),
+        rrr_geometric_section(),
+    );
+    LoadedConfig::parse(yaml, Source::File("streaming_geometric.yaml".into())).expect("config")
+}
+
+/// The rows of a CSV text (header first), split at commas (numbers only).
+fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::str::from_utf8(text).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
+    &files.iter().find(|(n, _)| n == name).expect(name).1
+}
+
+#[test]
+fn an_untimed_rrr_line_with_geometric_errors_streams_as_it_runs_in_memory() {
+    streamed_equals_in_memory(&rrr(30_000), 30_000);
+}
+
+/// Joint 1 swept back and forth through most of a turn: the pose errors rise and fall again and
+/// again between the joints' own extremes (at the ends of the legs), so that a stretch of the
+/// figure holds an extreme of an error that no joint, allowed error or turning value names.
+#[test]
+fn a_joint_path_sweeping_joint_1_to_and_fro_keeps_every_stretchs_error_extremes() {
+    let path =
+        "joint_path: [[-3.0, 0.4, -1.6], [3.0, 0.9, -1.0], [-3.0, 0.5, -1.4], [3.0, 0.8, -1.2]]";
+    streamed_equals_in_memory(&rrr_along(path, 24_000), 24_000);
+}
+
+/// Streams the one trajectory of `cfg` (`write_analysis`, as `chainacc analyze` does), analyses
+/// it in memory, and compares the two.
+fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
+    let (chain, settings) = cfg.resolve().unwrap();
+    let spec = &settings.trajectories[0];
+    assert!(analysis::stream::streams(spec, &settings));
+    let dir = tempfile::tempdir().unwrap();
+    let w = report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()).unwrap();
+    let streamed = &w.analysis.trajectories[0];
+    assert_eq!(streamed.samples_total, samples);
+    assert!(streamed.reduced());
+    assert!(
+        streamed.samples_kept < samples / 4,
+        "{}",
+        streamed.samples_kept
+    );
+    let csv = std::fs::read(dir.path().join("AB.csv")).unwrap();
+    let geometric_csv = std::fs::read(dir.path().join("AB_geometric.csv")).unwrap();
+    // Written once, streamed: not among the files built in memory.
+    assert!(
+        w.files
+            .iter()
+            .all(|(n, _)| n != "AB_geometric.csv" && n != "AB.csv")
+    );
+
+    // The same trajectory, every sample in memory, and its output files.
+    let full = trajectory::analyse_trajectory(&chain, spec, &settings).unwrap();
+    assert_eq!(full.samples.len(), samples);
+    let whole = analysis::Analysis {
+        trajectories: vec![full.clone()],
+        ..analysis::Analysis::head(&chain, &settings)
+    };
+    let in_memory = report::output_files(&whole, "x", &cfg.text).unwrap();
+    assert!(
+        csv == file(&in_memory, "AB.csv"),
+        "the streamed CSV differs from the in-memory one"
+    );
+    assert!(
+        geometric_csv == file(&in_memory, "AB_geometric.csv"),
+        "the streamed geometric CSV differs from the in-memory one"
+    );
+
+    // The turning values: the pose components and the two worst-case bounds (untimed: no time).
+    let names: Vec<&str> = full.turning.iter().map(|r| r.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "dx",
+            "dy",
+            "dz",
+            "drx",
+            "dry",
+            "drz",
+            "worst |d|",
+            "worst |delta|"
+        ]
+    );
+    assert_eq!(streamed.turning, full.turning);
+    assert!(streamed.rate_minima.is_empty() && full.rate_minima.is_empty());
+    assert_eq!(
+        file(&w.files, "AB_turning.csv"),
+        file(&in_memory, "AB_turning.csv")
+    );
+    // The summary's line of the geometric errors (largest bounds, where), from the kept samples.
+    let line = |a: &analysis::Analysis| {
+        report::summary(a, "x")
+            .lines()
+            .find(|l| l.contains("Geometric errors along the path"))
+            .map(String::from)
+            .expect("the geometric line")
+    };
+    assert_eq!(line(&w.analysis), line(&whole));
+
+    // Independently: each turning value is the first largest (smallest) value of its column of
+    // the streamed geometric CSV (written with `{:e}`: the value itself).
+    let (header, rows) = table(&geometric_csv);
+    assert_eq!(rows.len(), samples);
+    let column = |name: &str| header.iter().position(|h| h == name).expect(name);
+    let columns = [
+        ("dx", "linear_dx_m"),
+        ("dy", "linear_dy_m"),
+        ("dz", "linear_dz_m"),
+        ("drx", "linear_drx_rad"),
+        ("dry", "linear_dry_rad"),
+        ("drz", "linear_drz_rad"),
+        ("worst |d|", "worstcase_norm_d_m"),
+        ("worst |delta|", "worstcase_norm_delta_rad"),
+    ];
+    for (name, col) in columns {
+        let c = column(col);
+        let v: Vec<f64> = rows.iter().map(|r| r[c].parse().unwrap()).collect();
+        let mut hi = 0;
+        let mut lo = 0;
+        for k in 1..v.len() {
+            if v[k] > v[hi] {
+                hi = k;
+            }
+            if v[k] < v[lo] {
+                lo = k;
+            }
+        }
+        let r = streamed.turning.iter().find(|r| r.name == name).unwrap();
+        assert_eq!((r.max.sample, r.max.value), (hi, v[hi]), "{name} max");
+        assert_eq!((r.min.sample, r.min.value), (lo, v[lo]), "{name} min");
+        let u: f64 = rows[hi][column("u")].parse().unwrap();
+        assert!((r.max.u - u).abs() <= 1e-6, "{name}: u {} vs {u}", r.max.u);
+        assert_eq!(r.max.t, None);
+    }
+
+    // The kept samples are the in-memory samples of the same index, in path order.
+    let mut prev = None;
+    for s in &streamed.samples {
+        assert!(prev.is_none_or(|p| p < s.index));
+        prev = Some(s.index);
+        assert!(s.geometric.is_some());
+        assert_eq!(
+            serde_json::to_value(s).unwrap(),
+            serde_json::to_value(&full.samples[s.index]).unwrap()
+        );
+    }
+    let kept: Vec<usize> = streamed.samples.iter().map(|s| s.index).collect();
+    for r in &streamed.turning {
+        for e in [r.max, r.min] {
+            assert!(
+                streamed.sample(e.sample).is_some(),
+                "{} at {} not kept",
+                r.name,
+                e.sample
+            );
+        }
+    }
+
+    // Every column the pose-error figure plots (the bounds, worst case, 3 sigma and exact, and the
+    // signed components) has its smallest and largest value at a kept row, over the whole path
+    // and within each of the figure's stretches (FIGURE_BUCKETS equal ones).
+    let plotted: Vec<usize> = header
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| {
+            h.starts_with("linear_d") && !h.contains("norm")
+                || ["worstcase_norm", "threesigma_norm", "exact_norm"]
+                    .iter()
+                    .any(|p| h.starts_with(p))
+        })
+        .map(|(c, _)| c)
+        .collect();
+    assert_eq!(plotted.len(), 6 + 3 * 2, "{header:?}");
+    let bucket = samples.div_ceil(FIGURE_BUCKETS);
+    let stretches: Vec<std::ops::Range<usize>> = std::iter::once(0..samples)
+        .chain(
+            (0..samples)
+                .step_by(bucket)
+                .map(|b| b..(b + bucket).min(samples)),
+        )
+        .collect();
+    for &c in &plotted {
+        for range in &stretches {
+            let values = || {
+                range
+                    .clone()
+                    .map(|k| (k, rows[k][c].parse::<f64>().unwrap()))
+            };
+            let lo = values().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+            let hi = values().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+            for (k, v) in [lo, hi] {
+                assert!(
+                    kept.iter()
+                        .any(|&i| range.contains(&i) && rows[i][c] == rows[k][c]),
+                    "{}: the extreme {v} (row {k}) of rows {range:?} is at no kept sample",
+                    header[c]
+                );
+            }
+        }
+    }
+}
