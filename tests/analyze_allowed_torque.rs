@@ -7,7 +7,7 @@
 mod common;
 use common::cli::{chainacc, list, run, run_json, run_ok};
 use common::fixtures::path;
-use common::json::f64s;
+use common::json::{f64s, parameter_names};
 use serde_json::Value;
 use std::path::Path;
 
@@ -34,16 +34,6 @@ fn analyze_json(cfg: &Path) -> Value {
 /// The point's dynamics block of an analyze summary.
 fn point(v: &Value) -> &Value {
     &v["analysis"]["dynamics"]["points"][0]
-}
-
-/// The names of the parameters of an `allowed_inertial_errors` block.
-fn parameter_names(block: &Value) -> Vec<String> {
-    block["parameters"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["name"].as_str().unwrap().to_string())
-        .collect()
 }
 
 const ERRORS: &str = "  errors:\n    link2.mass: 2%\n    link3.mass: 2%\n    link3.com.y: 5 mm\n";

@@ -5,7 +5,7 @@
 mod common;
 use common::cli::{chainacc, list, run, run_json};
 use common::fixtures::path;
-use common::json::f64s;
+use common::json::{f64s, parameter_names};
 use serde_json::Value;
 
 use common::cli::{PUMA_Q as Q, puma_dynamics};
@@ -15,15 +15,6 @@ fn puma_cmd() -> assert_cmd::Command {
     let mut c = puma_dynamics();
     c.arg("--json");
     c
-}
-
-fn names(block: &Value) -> Vec<String> {
-    block["parameters"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["name"].as_str().unwrap().to_string())
-        .collect()
 }
 
 /// The torque errors (`torque_error` block) of the errors `values` of `names` by
@@ -38,7 +29,7 @@ fn torque_error_of(dir: &std::path::Path, names: &[String], values: &[f64]) -> V
     std::fs::write(&f, text).unwrap();
     let v = run_json(puma_cmd().arg("--params").arg(&f));
     let e = v["torque_error"].clone();
-    assert_eq!(names, self::names(&e));
+    assert_eq!(names, parameter_names(&e));
     e
 }
 
@@ -47,7 +38,7 @@ fn equal_errors_use_the_allowed_torque_of_the_binding_joint() {
     let v = run_json(puma_cmd().args(["--allowed-torque", &list(&ALLOWED)]));
     let a = &v["allowed_inertial_errors"];
     assert_eq!(f64s(&a["allowed_torque"]), ALLOWED);
-    let names = names(a);
+    let names = parameter_names(a);
     assert!(names.len() > 20 && names.contains(&"link2.mass".to_string()));
     let nominal: Vec<f64> = a["parameters"]
         .as_array()
@@ -109,7 +100,7 @@ fn equal_errors_use_the_allowed_torque_of_the_binding_joint() {
 fn equal_effects_hold_on_every_joint() {
     let v = run_json(puma_cmd().args(["--allowed-torque", &list(&ALLOWED)]));
     let a = &v["allowed_inertial_errors"];
-    let names = names(a);
+    let names = parameter_names(a);
     let ef: Vec<Option<f64>> = a["equal_effects"]["values"]
         .as_array()
         .unwrap()
@@ -145,7 +136,7 @@ fn params_restrict_the_parameters_and_the_text_names_them() {
             .arg(&f),
     );
     let a = &v["allowed_inertial_errors"];
-    assert_eq!(names(a), ["link2.mass", "link3.mass"]);
+    assert_eq!(parameter_names(a), ["link2.mass", "link3.mass"]);
     assert_eq!(a["left_out"][0], "link3.com.x");
     let mut c = chainacc();
     c.args([
@@ -234,7 +225,7 @@ fn the_library_gives_the_binary_numbers() {
     let v = run_json(puma_cmd().args(["--allowed-torque", &list(&ALLOWED)]));
     let a = &v["allowed_inertial_errors"];
     for m in &r.methods {
-        assert_eq!(names(a), m.parameters);
+        assert_eq!(parameter_names(a), m.parameters);
         let key = m.method.name().replace('-', "_");
         let binary = a[&key]["values"].as_array().unwrap();
         assert_eq!(binary.len(), m.combined.len());

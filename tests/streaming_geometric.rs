@@ -8,6 +8,7 @@
 //! every sample a turning value names is kept, and every column the pose-error figure plots has
 //! its smallest and largest value at a kept sample.
 
+mod common;
 use chainacc::analysis::stream::FIGURE_BUCKETS;
 use chainacc::analysis::{self, trajectory};
 use chainacc::config::{LoadedConfig, Source};
@@ -192,17 +193,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
     }
 
     // The kept samples are the in-memory samples of the same index, in path order.
-    let mut prev = None;
-    for s in &streamed.samples {
-        assert!(prev.is_none_or(|p| p < s.index));
-        prev = Some(s.index);
-        assert!(s.geometric.is_some());
-        assert_eq!(
-            serde_json::to_value(s).unwrap(),
-            serde_json::to_value(&full.samples[s.index]).unwrap()
-        );
-    }
-    let kept: Vec<usize> = streamed.samples.iter().map(|s| s.index).collect();
+    let kept = common::stream::kept_samples_equal(streamed, &full, |s| s.geometric.is_some());
     for r in &streamed.turning {
         for e in [r.max, r.min] {
             assert!(

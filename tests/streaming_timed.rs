@@ -6,6 +6,7 @@
 //! every kept sample is the in-memory sample of its index, and every plotted column's smallest
 //! and largest value (and each motion magnitude's) is at a kept sample.
 
+mod common;
 use chainacc::analysis::{self, trajectory};
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::kinematics::motion::ToolMotion;
@@ -94,17 +95,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize, configurations:
     assert_eq!(streamed.conditioning, full.conditioning);
 
     // The kept samples are the in-memory samples of the same index, in path order, with motion.
-    let mut prev = None;
-    for s in &streamed.samples {
-        assert!(prev.is_none_or(|p| p < s.index));
-        prev = Some(s.index);
-        assert!(s.motion.is_some());
-        assert_eq!(
-            serde_json::to_value(s).unwrap(),
-            serde_json::to_value(&full.samples[s.index]).unwrap()
-        );
-    }
-    let kept: Vec<usize> = streamed.samples.iter().map(|s| s.index).collect();
+    let kept = common::stream::kept_samples_equal(streamed, &full, |s| s.motion.is_some());
     // The peaks name kept samples.
     for p in [
         ts.peaks.speed,

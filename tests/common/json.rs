@@ -53,3 +53,13 @@ pub fn matrix_of(v: &Value, key: &str) -> DMatrix<f64> {
     );
     DMatrix::from_fn(rows.len(), ncols, |i, j| rows[i][j])
 }
+
+/// The names of a block's `parameters` (objects with a `name`), in order.
+pub fn parameter_names(block: &Value) -> Vec<String> {
+    block["parameters"]
+        .as_array()
+        .unwrap_or_else(|| panic!("no parameters array: {block}"))
+        .iter()
+        .map(|p| str_of(p, "name").to_string())
+        .collect()
+}

@@ -4,6 +4,7 @@
 //!   PUMA 560);
 //! * [`compare`]: comparisons of slices and nalgebra matrices, finite differences;
 //! * [`json`]: numbers and strings out of JSON values;
+//! * [`stream`]: checks of a streamed trajectory against the same one held in memory;
 //! * [`reference`]: the Pinocchio reference values and the comparison of a chain with them;
 //! * [`strategies`]: proptest strategies for random chains;
 //! * [`cli`]: running the real binary;
@@ -20,4 +21,5 @@ pub mod fuzz;
 pub mod json;
 pub mod reference;
 pub mod strategies;
+pub mod stream;
 pub mod xacro;
