@@ -9,8 +9,8 @@
 //! its smallest and largest value at a kept sample.
 
 mod common;
+use chainacc::analysis;
 use chainacc::analysis::stream::FIGURE_BUCKETS;
-use chainacc::analysis::{self, trajectory};
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::report;
 
@@ -86,19 +86,15 @@ fn a_joint_path_sweeping_joint_1_to_and_fro_keeps_every_stretchs_error_extremes(
 /// Streams the one trajectory of `cfg` (`write_analysis`, as `chainacc analyze` does), analyses
 /// it in memory, and compares the two.
 fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
-    let (chain, settings) = cfg.resolve().unwrap();
-    let spec = &settings.trajectories[0];
-    assert!(analysis::stream::streams(spec, &settings));
-    let dir = tempfile::tempdir().unwrap();
-    let w = report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()).unwrap();
-    let streamed = &w.analysis.trajectories[0];
-    assert_eq!(streamed.samples_total, samples);
-    assert!(streamed.reduced());
-    assert!(
-        streamed.samples_kept < samples / 4,
-        "{}",
-        streamed.samples_kept
+    let both = common::stream::stream_and_hold(cfg, samples);
+    let (chain, settings, dir, w, full) = (
+        &both.chain,
+        &both.settings,
+        &both.dir,
+        &both.written,
+        &both.full,
     );
+    let streamed = both.streamed();
     let csv = std::fs::read(dir.path().join("AB.csv")).unwrap();
     let geometric_csv = std::fs::read(dir.path().join("AB_geometric.csv")).unwrap();
     // Written once, streamed: not among the files built in memory.
@@ -109,11 +105,9 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
     );
 
     // The same trajectory, every sample in memory, and its output files.
-    let full = trajectory::analyse_trajectory(&chain, spec, &settings).unwrap();
-    assert_eq!(full.samples.len(), samples);
     let whole = analysis::Analysis {
         trajectories: vec![full.clone()],
-        ..analysis::Analysis::head(&chain, &settings)
+        ..analysis::Analysis::head(chain, settings)
     };
     let in_memory = report::output_files(&whole, "x", &cfg.text).unwrap();
     assert!(
@@ -193,7 +187,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
     }
 
     // The kept samples are the in-memory samples of the same index, in path order.
-    let kept = common::stream::kept_samples_equal(streamed, &full, |s| s.geometric.is_some());
+    let kept = common::stream::kept_samples_equal(streamed, full, |s| s.geometric.is_some());
     for r in &streamed.turning {
         for e in [r.max, r.min] {
             assert!(

@@ -7,7 +7,7 @@
 //! and largest value (and each motion magnitude's) is at a kept sample.
 
 mod common;
-use chainacc::analysis::{self, trajectory};
+use chainacc::analysis;
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::kinematics::motion::ToolMotion;
 use chainacc::report;
@@ -54,26 +54,15 @@ const MAGNITUDES: [fn(&ToolMotion) -> f64; 4] = [
 /// Streams the one trajectory of `cfg` into a folder (`write_analysis`, as `chainacc analyze`
 /// does) and analyses it in memory, and compares the two.
 fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize, configurations: &str) {
-    let (chain, settings) = cfg.resolve().unwrap();
+    let both = common::stream::stream_and_hold(cfg, samples);
+    let (chain, settings, full) = (&both.chain, &both.settings, &both.full);
     let spec = &settings.trajectories[0];
-    assert!(analysis::stream::streams(spec, &settings));
-    let dir = tempfile::tempdir().unwrap();
-    let w = report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()).unwrap();
-    let csv = std::fs::read(dir.path().join(format!("{}.csv", spec.name))).unwrap();
-    let streamed = &w.analysis.trajectories[0];
-    assert_eq!(streamed.samples_total, samples);
-    assert!(streamed.reduced());
-    assert!(
-        streamed.samples_kept < samples / 4,
-        "{}",
-        streamed.samples_kept
-    );
+    let csv = std::fs::read(both.dir.path().join(format!("{}.csv", spec.name))).unwrap();
+    let streamed = both.streamed();
 
     // The same trajectory, every sample in memory (the path short trajectories take).
-    let full = trajectory::analyse_trajectory(&chain, spec, &settings).unwrap();
-    assert_eq!(full.samples.len(), samples);
-    let whole = analysis::Analysis::head(&chain, &settings);
-    let in_memory_csv = report::trajectory_csv(&whole, &full).unwrap();
+    let whole = analysis::Analysis::head(chain, settings);
+    let in_memory_csv = report::trajectory_csv(&whole, full).unwrap();
     assert!(
         csv == in_memory_csv,
         "the streamed CSV differs from the in-memory one"
@@ -95,7 +84,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize, configurations:
     assert_eq!(streamed.conditioning, full.conditioning);
 
     // The kept samples are the in-memory samples of the same index, in path order, with motion.
-    let kept = common::stream::kept_samples_equal(streamed, &full, |s| s.motion.is_some());
+    let kept = common::stream::kept_samples_equal(streamed, full, |s| s.motion.is_some());
     // The peaks name kept samples.
     for p in [
         ts.peaks.speed,

@@ -1,6 +1,55 @@
 //! Checks of a streamed trajectory against the same trajectory analysed in memory.
 
-use chainacc::analysis::{Sample, TrajectoryAnalysis};
+use chainacc::analysis::settings::Settings;
+use chainacc::analysis::{self, Sample, TrajectoryAnalysis, trajectory};
+use chainacc::config::LoadedConfig;
+use chainacc::model::Chain;
+use chainacc::report::{self, Written};
+
+/// The one trajectory of a config, streamed into a folder as `chainacc analyze` writes it, and
+/// the same trajectory analysed with every sample in memory (the path short trajectories take).
+pub struct StreamedAndHeld {
+    pub chain: Chain,
+    pub settings: Settings,
+    /// The folder the streamed analysis wrote.
+    pub dir: tempfile::TempDir,
+    pub written: Written,
+    pub full: TrajectoryAnalysis,
+}
+
+impl StreamedAndHeld {
+    /// The streamed trajectory (its kept samples only).
+    pub fn streamed(&self) -> &TrajectoryAnalysis {
+        &self.written.analysis.trajectories[0]
+    }
+}
+
+/// Analyses the one trajectory of `cfg` (of `samples` samples) both ways; checks that it streams,
+/// that the streamed one keeps under a quarter of its samples and the held one every sample.
+pub fn stream_and_hold(cfg: &LoadedConfig, samples: usize) -> StreamedAndHeld {
+    let (chain, settings) = cfg.resolve().unwrap();
+    let spec = &settings.trajectories[0];
+    assert!(analysis::stream::streams(spec, &settings));
+    let dir = tempfile::tempdir().unwrap();
+    let written = report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()).unwrap();
+    let streamed = &written.analysis.trajectories[0];
+    assert_eq!(streamed.samples_total, samples);
+    assert!(streamed.reduced());
+    assert!(
+        streamed.samples_kept < samples / 4,
+        "{}",
+        streamed.samples_kept
+    );
+    let full = trajectory::analyse_trajectory(&chain, spec, &settings).unwrap();
+    assert_eq!(full.samples.len(), samples);
+    StreamedAndHeld {
+        chain,
+        settings,
+        dir,
+        written,
+        full,
+    }
+}
 
 /// Every kept sample of `streamed` is the sample of the same index of `full` (compared as JSON:
 /// every field), in path order, and passes `each`; returns the kept indices.
