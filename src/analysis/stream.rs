@@ -27,12 +27,17 @@
 //! (as in memory), and its turning values are a running reduction ([`RunningTurning`], the same
 //! first-on-a-tie rule); its `<name>_geometric.csv` is streamed beside its CSV (by the sink).
 //!
+//! With `all_branches`, every branch of the first sample is followed along the whole path after
+//! the stream, block by block too ([`crate::analysis::branches`]), so the branch table needs no
+//! sample kept. With certification, each sample's certificate is computed in its block, the CSV
+//! has the whole-box and proven columns (empty cells at a sample without a certificate), and the
+//! figure's dotted whole-box curves are among the kept quantities.
+//!
 //! A trajectory of at most [`KEPT_SAMPLES`] samples is never streamed: it keeps every sample.
-//! Streaming applies to trajectories without `all_branches` (every branch followed along the
-//! whole path) or certification, and to timed ones only without `geometric_errors:` (their
-//! velocity and acceleration errors, allowed rates and rate minima are not yet reductions over
-//! blocks) or `dynamics:` (its torques and their turning values take every sample); those stay
-//! in memory, limited to [`MAX_IN_MEMORY_SAMPLES`].
+//! Timed trajectories stream only without `geometric_errors:` (their velocity and acceleration
+//! errors, allowed rates and rate minima are not yet reductions over blocks) or `dynamics:` (its
+//! torques and their turning values take every sample); those stay in memory, limited to
+//! [`MAX_IN_MEMORY_SAMPLES`].
 
 use crate::analysis::motion::{self, RunningPeaks};
 use crate::analysis::path_stats::PathStats;
@@ -55,12 +60,13 @@ pub const KEPT_SAMPLES: usize = 1_000;
 /// the maximum of every plotted quantity are kept.
 pub const FIGURE_BUCKETS: usize = 250;
 
-/// The most samples of a trajectory that is not streamed (with all branches or certification, or
-/// timed with geometric errors or dynamics): those keep every sample in memory.
+/// The most samples of a trajectory that is not streamed (timed with geometric errors or
+/// dynamics): those keep every sample in memory.
 pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
 
-/// Samples computed at once (rounded up to whole figure buckets).
-const BLOCK: usize = 1 << 13;
+/// Samples computed at once (rounded up to whole figure buckets; also the blocks in which every
+/// branch of an `all_branches` trajectory is followed).
+pub(crate) const BLOCK: usize = 1 << 13;
 
 /// Receives the samples of a streamed trajectory, block by block, in path order.
 pub trait SampleSink: Send {
@@ -88,24 +94,19 @@ impl SampleSink for Discard {
     }
 }
 
-/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, without all branches
-/// or certification, and if timed without geometric errors or dynamics.
+/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, and if timed without
+/// geometric errors or dynamics.
 pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
     t.samples > KEPT_SAMPLES && streamable(t, settings)
 }
 
 /// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason (these
-/// stay in memory: `all_branches` follows every branch along the whole path, certification needs
-/// every sample at once, as do a timed trajectory's motion errors and allowed rates of
-/// `geometric_errors:` and the torques of `dynamics:`; an untimed one with `geometric_errors:`
-/// streams).
+/// stay in memory: a timed trajectory's motion errors and allowed rates of `geometric_errors:`
+/// and the torques of `dynamics:` take every sample at once; an untimed one with
+/// `geometric_errors:` streams, so do `all_branches` and certification).
 pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'static str> {
     if settings.geometric.is_some() && t.timing.is_some() {
         Some("a timed trajectory with geometric_errors")
-    } else if t.all_branches {
-        Some("a trajectory with all_branches")
-    } else if settings.certify {
-        Some("a certified trajectory")
     } else if t.timing.is_some() && settings.dynamics.is_some() {
         Some("a timed trajectory with dynamics")
     } else {
@@ -203,6 +204,13 @@ pub fn analyse_streamed(
         next = ik.transpose().map_err(err)?;
     }
     sink.finish()?;
+    // Every branch followed along the whole path, block by block, after the chosen one.
+    let branch_table = match &t.path {
+        PathSpec::Cartesian(_) if t.all_branches => {
+            super::branches::every_branch(chain, &t.path, total, settings).map_err(err)?
+        }
+        _ => Vec::new(),
+    };
     let samples = keeper.kept;
     Ok(TrajectoryAnalysis {
         name: t.name.clone(),
@@ -212,8 +220,8 @@ pub fn analyse_streamed(
         samples,
         largest_step: stats.largest_step,
         warnings: stats.warnings(t.kind),
-        branch_table: Vec::new(),
-        best_branch: None,
+        best_branch: super::branches::best(&branch_table),
+        branch_table,
         timing: timing
             .map(|(spec, timing)| motion::summary(chain, t, spec, &timing, peaks.peaks())),
         turning: turning.turning(),
@@ -365,7 +373,28 @@ fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
             .chain(g.linear.0.iter().copied())
             .map(Some)
     });
-    q.chain(tol).chain(cond).chain(motion).chain(geometric)
+    // With certification, the figure's dotted curves (each row's and all rows' whole-box
+    // tolerance of each joint) and the note's all-rows first-order scale.
+    // A sample without a certificate has as many quantities, all undefined.
+    let per_method = (s.tolerances.first().map_or(0, |t| t.axes.len()) + 1) * s.q.len() + 1;
+    let certified = s.certified.iter().flat_map(move |c| {
+        let values: Vec<Option<f64>> = match c {
+            Some(c) => c
+                .axes
+                .iter()
+                .chain([&c.all])
+                .flat_map(|scales| c.shape.iter().map(|w| Some(scales.sampled * w)))
+                .chain([Some(c.all.first_order)])
+                .collect(),
+            None => vec![None; per_method],
+        };
+        values
+    });
+    q.chain(tol)
+        .chain(cond)
+        .chain(motion)
+        .chain(geometric)
+        .chain(certified)
 }
 
 /// Within `chunk`, the indices of the first minimum and the last maximum of every quantity.

@@ -47,7 +47,7 @@ pub fn analyse_trajectory(
             }
             .map_err(err)?;
             if t.all_branches {
-                branch_table = every_branch(chain, &targets, settings).map_err(err)?;
+                branch_table = every_branch(chain, &t.path, t.samples, settings).map_err(err)?;
             }
             (targets, sols)
         }

@@ -239,6 +239,7 @@ pub fn write_analysis(
             format!("{}.csv", t.name),
             Box::new(super::trajectory_csv::CsvLayout::streamed(
                 &head,
+                settings.certify,
                 t.timing.is_some(),
             )),
         )];

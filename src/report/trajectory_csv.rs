@@ -10,41 +10,39 @@ use rayon::prelude::*;
 use std::io::Write as _;
 
 /// What decides the columns of a trajectory's CSV: the display context, whether each method's
-/// whole-box and proven tolerances are there (every sample certified), whether the motion columns
-/// are (a timed trajectory).
+/// whole-box and proven tolerances are there (a certified analysis: empty cells at a sample
+/// without a certificate), whether the motion columns are (a timed trajectory).
 pub(crate) struct CsvLayout {
     c: Ctx,
     /// The limited rows' names, then `all`.
     axes: Vec<&'static str>,
     joints: Vec<String>,
     methods: Vec<&'static str>,
-    certified: Vec<bool>,
+    certified: bool,
     timed: bool,
 }
 
 impl CsvLayout {
     /// The layout of trajectory `t` of analysis `a`.
     pub(crate) fn of(a: &Analysis, t: &TrajectoryAnalysis) -> Self {
-        // Whole-box and proven tolerances when the analysis certified every sample.
-        let certified = (0..a.methods.len())
-            .map(|mi| {
-                t.samples
-                    .iter()
-                    .all(|s| s.certified.get(mi).is_some_and(|c| c.is_some()))
-            })
-            .collect();
+        // Whole-box and proven tolerances when the analysis certified (its samples carry one
+        // certificate, or none, per method).
+        let certified = t
+            .samples
+            .first()
+            .is_some_and(|s| s.certified.len() == a.methods.len());
         let timed = t.samples.iter().all(|s| s.motion.is_some());
         Self::new(a, certified, timed)
     }
 
-    /// The layout of a streamed trajectory of `a` (never certified: see
-    /// [`crate::analysis::stream`]), with the motion columns when it is `timed`; `a` needs no
-    /// trajectory ([`Analysis::head`]).
-    pub(crate) fn streamed(a: &Analysis, timed: bool) -> Self {
-        Self::new(a, vec![false; a.methods.len()], timed)
+    /// The layout of a streamed trajectory of `a`, with the whole-box and proven columns when it
+    /// is `certified` and the motion columns when it is `timed` (the columns of [`Self::of`] on
+    /// the same trajectory held in memory); `a` needs no trajectory ([`Analysis::head`]).
+    pub(crate) fn streamed(a: &Analysis, certified: bool, timed: bool) -> Self {
+        Self::new(a, certified, timed)
     }
 
-    fn new(a: &Analysis, certified: Vec<bool>, timed: bool) -> Self {
+    fn new(a: &Analysis, certified: bool, timed: bool) -> Self {
         Self {
             c: ctx(a),
             axes: a
@@ -82,10 +80,7 @@ impl CsvLayout {
                 h.extend((0..n).map(|j| format!("tol_{m}_{axis}_{}_{}", self.joints[j], unit(j))));
             }
         }
-        for (mi, m) in self.methods.iter().enumerate() {
-            if !self.certified[mi] {
-                continue;
-            }
+        for m in self.methods.iter().filter(|_| self.certified) {
             for kind in ["wholebox", "proven"] {
                 for axis in &self.axes {
                     h.extend(
@@ -209,8 +204,11 @@ pub(crate) fn row(l: &CsvLayout, s: &Sample, r: &mut Cells) {
             tol(r, j, v);
         }
     }
-    for (mi, cert) in s.certified.iter().enumerate() {
-        let Some(cert) = cert.as_ref().filter(|_| l.certified[mi]) else {
+    for cert in s.certified.iter().filter(|_| l.certified) {
+        let Some(cert) = cert else {
+            // No certificate at this sample (a joint no limited row constrains): empty cells.
+            let cells = 2 * l.axes.len() * l.joints.len();
+            (0..cells).for_each(|_| r.put(format_args!("")));
             continue;
         };
         for pick in [
