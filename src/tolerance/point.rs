@@ -161,7 +161,10 @@ pub struct PointConditioning {
 }
 
 /// The singular values, rank and condition number of the tool-point Jacobian of `fj`, as
-/// [`crate::tolerance::conditioning`] gives them (to about 1e-15 relative), without allocation.
+/// [`crate::tolerance::conditioning`] gives them, without allocation. The two agree to about
+/// `1e-16 kappa` relative (1e-15 away from singular configurations; on the UR5, 1e-11 at
+/// `kappa = 1e5` and 5e-7 at `kappa = 1e9`, measured along a path into a singularity): a
+/// backward-stable SVD's own error in the smallest singular value is about `1e-16 sigma_max`.
 ///
 /// # Behavior
 /// The rows of `J_p` are orthogonalised (modified Gram-Schmidt, `J_p = L Q`, backward stable for
