@@ -10,6 +10,7 @@ use crate::kinematics::jacobian;
 use crate::kinematics::trajectory::{self, BranchChoice, PathSpec};
 use crate::model::Chain;
 use crate::tolerance::{self, JointTolerance};
+use nalgebra::Matrix6xX;
 use rayon::prelude::*;
 
 /// A joint step between consecutive samples above this (rad or m) is reported as a possible
@@ -52,29 +53,39 @@ impl BranchMins {
     fn add(&mut self, chain: &Chain, path: &[IkSolution], settings: &Settings) -> Result<()> {
         let per_sample = path
             .par_iter()
-            .map(|s| {
-                let jt = jacobian::tool(chain, &s.q);
-                settings
-                    .methods
-                    .iter()
-                    .map(|&m| {
-                        let t = tolerance::joint_tolerances(
-                            chain,
-                            &jt,
-                            &settings.allowed,
-                            m,
-                            settings.scales.as_deref(),
-                        )?;
-                        let wb = if settings.certify {
-                            certified(chain, &s.q, &t, &settings.allowed)
-                                .map(|c| c.shape_at(c.all.sampled))
-                        } else {
-                            None
-                        };
-                        Ok((t.combined, wb))
-                    })
-                    .collect::<Result<Vec<_>>>()
-            })
+            .map_init(
+                || {
+                    (
+                        jacobian::Workspace::new(chain),
+                        Matrix6xX::zeros(chain.dof()),
+                    )
+                },
+                |(ws, jt), s| {
+                    // The tool Jacobian as jacobian::tool computes it, in this thread's buffers;
+                    // every method from it at once (one conditioning).
+                    ws.update(chain, &s.q);
+                    ws.tool_jacobian_into(jt);
+                    let each = tolerance::joint_tolerances_each(
+                        chain,
+                        jt,
+                        &settings.allowed,
+                        &settings.methods,
+                        settings.scales.as_deref(),
+                    )?;
+                    Ok(each
+                        .into_iter()
+                        .map(|t| {
+                            let wb = if settings.certify {
+                                certified(chain, &s.q, &t, &settings.allowed)
+                                    .map(|c| c.shape_at(c.all.sampled))
+                            } else {
+                                None
+                            };
+                            (t.combined, wb)
+                        })
+                        .collect::<Vec<_>>())
+                },
+            )
             .collect::<Result<Vec<_>>>()?;
         for sample in &per_sample {
             for (mi, (c, wb)) in sample.iter().enumerate() {
