@@ -12,9 +12,8 @@
 //!   there is no certificate: the columns are there, empty.
 
 mod common;
+use chainacc::analysis;
 use chainacc::analysis::branches::LARGE_STEP;
-use chainacc::analysis::stream::FIGURE_BUCKETS;
-use chainacc::analysis::{self, trajectory as analysed};
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::kinematics::trajectory::{self, BranchChoice, PathPoint};
 use chainacc::report;
@@ -40,45 +39,35 @@ fn rrr(allowed: &str, methods: &str, top: &str, extra: &str, samples: usize) -> 
 
 const PAPER_ALLOWED: &str = "{ x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }";
 
-/// The analysis of `cfg` streamed into a folder (as `chainacc analyze`), the same trajectory
-/// held in memory, and the in-memory output files.
+/// The one trajectory of `cfg` streamed (as `chainacc analyze`) and held in memory, its CSV as
+/// streamed, and the in-memory output files; the CSV must be byte for byte the in-memory one.
 struct Both {
-    chain: chainacc::Chain,
-    settings: analysis::settings::Settings,
-    written: report::Written,
-    full: analysis::TrajectoryAnalysis,
+    held: common::stream::StreamedAndHeld,
     csv: Vec<u8>,
     in_memory: Vec<(String, Vec<u8>)>,
 }
 
 fn both(cfg: &LoadedConfig, samples: usize) -> Both {
-    let (chain, settings) = cfg.resolve().unwrap();
-    let spec = &settings.trajectories[0];
-    assert!(analysis::stream::streams(spec, &settings));
-    let dir = tempfile::tempdir().unwrap();
-    let written = report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()).unwrap();
-    let streamed = &written.analysis.trajectories[0];
-    assert_eq!(streamed.samples_total, samples);
-    assert!(streamed.reduced() && streamed.samples_kept < samples);
-    let full = analysed::analyse_trajectory(&chain, spec, &settings).unwrap();
-    assert_eq!(full.samples.len(), samples);
-    let whole = analysis::Analysis {
-        trajectories: vec![full.clone()],
-        ..analysis::Analysis::head(&chain, &settings)
-    };
-    let in_memory = report::output_files(&whole, "x", &cfg.text).unwrap();
-    let csv = std::fs::read(dir.path().join("AB.csv")).unwrap();
+    // Certified samples keep many more samples (each whole-box curve's extremes too).
+    let held = common::stream::stream_and_hold_keeping(cfg, samples, samples);
+    let in_memory = report::output_files(&whole(&held), "x", &cfg.text).unwrap();
+    let csv = std::fs::read(held.dir.path().join("AB.csv")).unwrap();
     assert!(
         csv == in_memory.iter().find(|(n, _)| n == "AB.csv").unwrap().1,
         "the streamed CSV differs from the in-memory one"
     );
     Both {
-        chain,
-        settings,
-        written,
-        full,
+        held,
         csv,
         in_memory,
+    }
+}
+
+/// The analysis with the trajectory held in memory.
+fn whole(held: &common::stream::StreamedAndHeld) -> analysis::Analysis {
+    analysis::Analysis {
+        trajectories: vec![held.full.clone()],
+        ..analysis::Analysis::head(&held.chain, &held.settings)
     }
 }
 
@@ -92,8 +81,8 @@ fn all_branches_streams_and_follows_every_branch_as_the_whole_path_does() {
         "    all_branches: true\n",
         samples,
     );
-    let b = both(&cfg, samples);
-    let streamed = &b.written.analysis.trajectories[0];
+    let b = both(&cfg, samples).held;
+    let streamed = b.streamed();
     let json = |t: &analysis::TrajectoryAnalysis| serde_json::to_value(&t.branch_table).unwrap();
     assert_eq!(json(streamed), json(&b.full));
     assert_eq!(streamed.best_branch, b.full.best_branch);
@@ -165,17 +154,6 @@ fn all_branches_streams_and_follows_every_branch_as_the_whole_path_does() {
     assert_eq!((followed, lost), (2, 2));
 }
 
-/// The rows of a CSV text (header first), split at commas (numbers and empty cells only).
-fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = std::str::from_utf8(text).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
-    (header, rows)
-}
-
 #[test]
 fn a_certified_trajectory_streams_as_it_runs_in_memory() {
     // Certifying costs milliseconds a sample: a short line, one method.
@@ -188,43 +166,19 @@ fn a_certified_trajectory_streams_as_it_runs_in_memory() {
         samples,
     );
     let b = both(&cfg, samples);
-    let streamed = &b.written.analysis.trajectories[0];
-    let kept = common::stream::kept_samples_equal(streamed, &b.full, |s| {
+    let streamed = b.held.streamed();
+    let kept = common::stream::kept_samples_equal(streamed, &b.held.full, |s| {
         s.certified.len() == 1 && s.certified[0].is_some()
     });
 
     // Every whole-box column has its extremes at a kept row, overall and in each stretch.
-    let (header, rows) = table(&b.csv);
+    let (header, rows) = common::stream::table(&b.csv);
     assert_eq!(rows.len(), samples);
     let plotted: Vec<usize> = (0..header.len())
         .filter(|&c| header[c].starts_with("wholebox_"))
         .collect();
     assert_eq!(plotted.len(), 4 * 3, "{header:?}");
-    let bucket = samples.div_ceil(FIGURE_BUCKETS);
-    let stretches = std::iter::once(0..samples).chain(
-        (0..samples)
-            .step_by(bucket)
-            .map(|b| b..(b + bucket).min(samples)),
-    );
-    for range in stretches {
-        for &c in &plotted {
-            let values = || {
-                range
-                    .clone()
-                    .map(|k| (k, rows[k][c].parse::<f64>().unwrap()))
-            };
-            let lo = values().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            let hi = values().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            for (k, v) in [lo, hi] {
-                assert!(
-                    kept.iter()
-                        .any(|&i| range.contains(&i) && rows[i][c] == rows[k][c]),
-                    "{}: the extreme {v} (row {k}) of rows {range:?} is at no kept sample",
-                    header[c]
-                );
-            }
-        }
-    }
+    common::stream::extremes_kept(&header, &rows, &plotted, &kept);
     // The summary's whole-box table and note come from the kept samples: the same text.
     let whole_box = |text: &str| {
         text.lines()
@@ -232,13 +186,12 @@ fn a_certified_trajectory_streams_as_it_runs_in_memory() {
             .map(String::from)
             .collect::<Vec<_>>()
     };
-    let whole = analysis::Analysis {
-        trajectories: vec![b.full.clone()],
-        ..analysis::Analysis::head(&b.chain, &b.settings)
-    };
-    let text = report::summary(&b.written.analysis, "x");
+    let text = report::summary(&b.held.written.analysis, "x");
     assert!(!whole_box(&text).is_empty());
-    assert_eq!(whole_box(&text), whole_box(&report::summary(&whole, "x")));
+    assert_eq!(
+        whole_box(&text),
+        whole_box(&report::summary(&whole(&b.held), "x"))
+    );
     assert!(b.in_memory.iter().any(|(n, _)| n == "AB_tolerances.svg"));
 }
 
@@ -255,8 +208,8 @@ fn without_a_certificate_the_certified_columns_are_empty() {
         samples,
     );
     let b = both(&cfg, samples);
-    assert!(b.full.samples.iter().all(|s| s.certified == [None]));
-    let (header, rows) = table(&b.csv);
+    assert!(b.held.full.samples.iter().all(|s| s.certified == [None]));
+    let (header, rows) = common::stream::table(&b.csv);
     let certified: Vec<usize> = (0..header.len())
         .filter(|&c| header[c].starts_with("wholebox_") || header[c].starts_with("proven_"))
         .collect();

@@ -10,7 +10,6 @@
 
 mod common;
 use chainacc::analysis;
-use chainacc::analysis::stream::FIGURE_BUCKETS;
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::report;
 
@@ -51,17 +50,6 @@ fn rrr_along(path: &str, samples: usize) -> LoadedConfig {
         rrr_geometric_section(),
     );
     LoadedConfig::parse(yaml, Source::File("streaming_geometric.yaml".into())).expect("config")
-}
-
-/// The rows of a CSV text (header first), split at commas (numbers only).
-fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = std::str::from_utf8(text).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
-    (header, rows)
 }
 
 fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
@@ -152,7 +140,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
 
     // Independently: each turning value is the first largest (smallest) value of its column of
     // the streamed geometric CSV (written with `{:e}`: the value itself).
-    let (header, rows) = table(&geometric_csv);
+    let (header, rows) = common::stream::table(&geometric_csv);
     assert_eq!(rows.len(), samples);
     let column = |name: &str| header.iter().position(|h| h == name).expect(name);
     let columns = [
@@ -214,31 +202,5 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
         .map(|(c, _)| c)
         .collect();
     assert_eq!(plotted.len(), 6 + 3 * 2, "{header:?}");
-    let bucket = samples.div_ceil(FIGURE_BUCKETS);
-    let stretches: Vec<std::ops::Range<usize>> = std::iter::once(0..samples)
-        .chain(
-            (0..samples)
-                .step_by(bucket)
-                .map(|b| b..(b + bucket).min(samples)),
-        )
-        .collect();
-    for &c in &plotted {
-        for range in &stretches {
-            let values = || {
-                range
-                    .clone()
-                    .map(|k| (k, rows[k][c].parse::<f64>().unwrap()))
-            };
-            let lo = values().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            let hi = values().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            for (k, v) in [lo, hi] {
-                assert!(
-                    kept.iter()
-                        .any(|&i| range.contains(&i) && rows[i][c] == rows[k][c]),
-                    "{}: the extreme {v} (row {k}) of rows {range:?} is at no kept sample",
-                    header[c]
-                );
-            }
-        }
-    }
+    common::stream::extremes_kept(&header, &rows, &plotted, &kept);
 }

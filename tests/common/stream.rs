@@ -27,6 +27,15 @@ impl StreamedAndHeld {
 /// Analyses the one trajectory of `cfg` (of `samples` samples) both ways; checks that it streams,
 /// that the streamed one keeps under a quarter of its samples and the held one every sample.
 pub fn stream_and_hold(cfg: &LoadedConfig, samples: usize) -> StreamedAndHeld {
+    stream_and_hold_keeping(cfg, samples, samples / 4)
+}
+
+/// As [`stream_and_hold`], the streamed trajectory keeping fewer than `kept_below` samples.
+pub fn stream_and_hold_keeping(
+    cfg: &LoadedConfig,
+    samples: usize,
+    kept_below: usize,
+) -> StreamedAndHeld {
     let (chain, settings) = cfg.resolve().unwrap();
     let spec = &settings.trajectories[0];
     assert!(analysis::stream::streams(spec, &settings));
@@ -36,7 +45,7 @@ pub fn stream_and_hold(cfg: &LoadedConfig, samples: usize) -> StreamedAndHeld {
     assert_eq!(streamed.samples_total, samples);
     assert!(streamed.reduced());
     assert!(
-        streamed.samples_kept < samples / 4,
+        streamed.samples_kept < kept_below,
         "{}",
         streamed.samples_kept
     );
@@ -75,4 +84,49 @@ pub fn kept_samples_equal(
         );
     }
     streamed.samples.iter().map(|s| s.index).collect()
+}
+
+/// The rows of a CSV text (header first), split at commas (numbers and empty cells only).
+pub fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::str::from_utf8(text).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Each of `columns` of the CSV `rows` (of a streamed trajectory) has its smallest and largest
+/// value at a `kept` row, over the whole path and within each of the figure's stretches
+/// ([`chainacc::analysis::stream::FIGURE_BUCKETS`] equal ones).
+pub fn extremes_kept(header: &[String], rows: &[Vec<String>], columns: &[usize], kept: &[usize]) {
+    let samples = rows.len();
+    let bucket = samples.div_ceil(chainacc::analysis::stream::FIGURE_BUCKETS);
+    let stretches: Vec<std::ops::Range<usize>> = std::iter::once(0..samples)
+        .chain(
+            (0..samples)
+                .step_by(bucket)
+                .map(|b| b..(b + bucket).min(samples)),
+        )
+        .collect();
+    for &c in columns {
+        for range in &stretches {
+            let values = || {
+                range
+                    .clone()
+                    .map(|k| (k, rows[k][c].parse::<f64>().unwrap()))
+            };
+            let lo = values().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+            let hi = values().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+            for (k, v) in [lo, hi] {
+                assert!(
+                    kept.iter()
+                        .any(|&i| range.contains(&i) && rows[i][c] == rows[k][c]),
+                    "{}: the extreme {v} (row {k}) of rows {range:?} is at no kept sample",
+                    header[c]
+                );
+            }
+        }
+    }
 }
