@@ -306,58 +306,11 @@ pub struct RateMinimum {
 }
 
 /// The smallest allowed errors per level, rule and joint over the samples with
-/// [`Sample::allowed_rates`] (empty when none has them).
+/// [`Sample::allowed_rates`] (empty when none has them), each naming its sample by
+/// [`Sample::index`]: one pass of [`super::running_errors::RunningRates`] over every sample (a
+/// streamed trajectory takes the same reduction block by block).
 pub fn rate_minima(samples: &[Sample]) -> Vec<RateMinimum> {
-    let Some(dof) = samples.first().map(|s| s.q.len()) else {
-        return Vec::new();
-    };
-    if samples.iter().all(|s| s.allowed_rates.is_none()) {
-        return Vec::new();
-    }
-    let mut out = Vec::new();
-    for level in [Level::Velocity, Level::Acceleration] {
-        for method in [Method::EqualErrors, Method::EqualEffects] {
-            let mut r = RateMinimum {
-                level,
-                method,
-                joints: vec![None; dof],
-                failed_samples: Vec::new(),
-            };
-            let mut asked = false;
-            for (i, s) in samples.iter().enumerate() {
-                let (Some(a), Some(m)) = (&s.allowed_rates, &s.motion) else {
-                    continue;
-                };
-                let list = match level {
-                    Level::Velocity => &a.velocity,
-                    Level::Acceleration => &a.acceleration,
-                };
-                let prefix = format!("{} {}:", level.name(), method.title());
-                if a.notes.iter().any(|n| n.starts_with(&prefix)) {
-                    asked = true;
-                    r.failed_samples.push(i);
-                    continue;
-                }
-                let Some(t) = list.iter().find(|t| t.tolerances.method == method) else {
-                    continue;
-                };
-                asked = true;
-                for (j, jt) in t.tolerances.combined.iter().enumerate() {
-                    let Some(v) = jt.value() else { continue };
-                    if r.joints[j].is_none_or(|b| v < b.value) {
-                        r.joints[j] = Some(JointMinimum {
-                            value: v,
-                            sample: i,
-                            u: s.u,
-                            t: m.t,
-                        });
-                    }
-                }
-            }
-            if asked {
-                out.push(r);
-            }
-        }
-    }
-    out
+    let mut running = super::running_errors::RunningRates::default();
+    running.add(samples);
+    running.minima()
 }
