@@ -10,26 +10,9 @@
 
 mod common;
 use chainacc::analysis;
-use chainacc::analysis::stream::FIGURE_BUCKETS;
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::report;
-
-/// The `geometric_errors:` section of the bundled R-R-R config.
-fn rrr_geometric_section() -> String {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/rrr.yaml")).unwrap();
-    let start = text.find("\ngeometric_errors:").expect("section") + 1;
-    let mut section = String::new();
-    // Its first line, then up to the next top-level key.
-    for (k, line) in text[start..].lines().enumerate() {
-        if k > 0 && line.starts_with(|c: char| c.is_ascii_alphabetic()) {
-            break;
-        }
-        section.push_str(line);
-        section.push('\n');
-    }
-    section
-}
+use common::stream::{file, table};
 
 /// An R-R-R line through P0 (as the bundled AB), untimed, with the bundled geometric errors.
 fn rrr(samples: usize) -> LoadedConfig {
@@ -48,24 +31,9 @@ fn rrr_along(path: &str, samples: usize) -> LoadedConfig {
          {}\
          trajectories:\n  - name: AB\n    {path}\n    samples: {samples}\n",
         env!("CARGO_MANIFEST_DIR"),
-        rrr_geometric_section(),
+        common::fixtures::rrr_geometric_section(),
     );
     LoadedConfig::parse(yaml, Source::File("streaming_geometric.yaml".into())).expect("config")
-}
-
-/// The rows of a CSV text (header first), split at commas (numbers only).
-fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
-    let text = std::str::from_utf8(text).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
-    (header, rows)
-}
-
-fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
-    &files.iter().find(|(n, _)| n == name).expect(name).1
 }
 
 #[test]
@@ -214,31 +182,5 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
         .map(|(c, _)| c)
         .collect();
     assert_eq!(plotted.len(), 6 + 3 * 2, "{header:?}");
-    let bucket = samples.div_ceil(FIGURE_BUCKETS);
-    let stretches: Vec<std::ops::Range<usize>> = std::iter::once(0..samples)
-        .chain(
-            (0..samples)
-                .step_by(bucket)
-                .map(|b| b..(b + bucket).min(samples)),
-        )
-        .collect();
-    for &c in &plotted {
-        for range in &stretches {
-            let values = || {
-                range
-                    .clone()
-                    .map(|k| (k, rows[k][c].parse::<f64>().unwrap()))
-            };
-            let lo = values().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            let hi = values().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            for (k, v) in [lo, hi] {
-                assert!(
-                    kept.iter()
-                        .any(|&i| range.contains(&i) && rows[i][c] == rows[k][c]),
-                    "{}: the extreme {v} (row {k}) of rows {range:?} is at no kept sample",
-                    header[c]
-                );
-            }
-        }
-    }
+    common::stream::stretch_extremes_kept(&header, &rows, &plotted, &kept);
 }

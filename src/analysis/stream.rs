@@ -9,11 +9,12 @@
 //!   and row and for all rows at once, the condition number, and for a timed trajectory each
 //!   component and the magnitude of the tool's velocity, angular velocity, acceleration and
 //!   angular acceleration, and with `geometric_errors:` the pose-error figure's bounds `|d|`,
-//!   `|delta|` (worst case, 3 sigma, exact) and signed components `dx .. drz`), so that no
-//!   narrow dip (near a singularity) disappears from a figure and every reported extreme is a
-//!   kept sample;
+//!   `|delta|` (worst case, 3 sigma, exact) and signed components `dx .. drz`, and when timed
+//!   too the motion-error figure's components of the velocity and acceleration errors, signed,
+//!   worst case and RSS), so that no narrow dip (near a singularity) disappears from a figure and
+//!   every reported extreme is a kept sample;
 //! - the samples the warnings name (the first near-singular one, ...), those the motion peaks
-//!   name and those the turning values (eq. 58) name.
+//!   name, those the turning values (eq. 58) name and those the rate minima name.
 //!
 //! A timed trajectory is timed once up front ([`crate::kinematics::schedule::timing`], from the
 //! path and the first sample's joint values); each block then gets its motion (in parallel, as
@@ -23,21 +24,25 @@
 //! the last configuration of the block before. The timing summary and the kept samples equal
 //! those of the in-memory analysis.
 //!
-//! An untimed trajectory with `geometric_errors:` gets its pose errors per sample in each block
-//! (as in memory), and its turning values are a running reduction ([`RunningTurning`], the same
-//! first-on-a-tie rule); its `<name>_geometric.csv` is streamed beside its CSV (by the sink).
+//! A trajectory with `geometric_errors:` gets its pose errors per sample in each block (as in
+//! memory), and its turning values are a running reduction ([`RunningTurning`], the same
+//! first-on-a-tie rule); its `<name>_geometric.csv` is streamed beside its CSV (by the sink). A
+//! timed one also gets, after its motion, its velocity and acceleration errors (eq. 57) and its
+//! allowed joint-rate errors per sample in each block (as in memory), which the turning values
+//! cover too; its rate minima are a running reduction ([`RunningRates`], first on a tie, each
+//! naming its sample by [`Sample::index`]); its `<name>_motion_errors.csv` and `<name>_rates.csv`
+//! are streamed too.
 //!
 //! A trajectory of at most [`KEPT_SAMPLES`] samples is never streamed: it keeps every sample.
 //! Streaming applies to trajectories without `all_branches` (every branch followed along the
-//! whole path) or certification, and to timed ones only without `geometric_errors:` (their
-//! velocity and acceleration errors, allowed rates and rate minima are not yet reductions over
-//! blocks) or `dynamics:` (its torques and their turning values take every sample); those stay
-//! in memory, limited to [`MAX_IN_MEMORY_SAMPLES`].
+//! whole path) or certification, and to timed ones only without `dynamics:` (its torques and
+//! their turning values take every sample); those stay in memory, limited to
+//! [`MAX_IN_MEMORY_SAMPLES`].
 
 use crate::analysis::motion::{self, RunningPeaks};
 use crate::analysis::path_stats::PathStats;
 use crate::analysis::result::{Sample, TrajectoryAnalysis};
-use crate::analysis::running_errors::RunningTurning;
+use crate::analysis::running_errors::{RunningRates, RunningTurning};
 use crate::analysis::settings::{Settings, TrajectorySpec};
 use crate::error::{Error, Result};
 use crate::kinematics;
@@ -56,7 +61,7 @@ pub const KEPT_SAMPLES: usize = 1_000;
 pub const FIGURE_BUCKETS: usize = 250;
 
 /// The most samples of a trajectory that is not streamed (with all branches or certification, or
-/// timed with geometric errors or dynamics): those keep every sample in memory.
+/// timed with dynamics): those keep every sample in memory.
 pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
 
 /// Samples computed at once (rounded up to whole figure buckets).
@@ -89,20 +94,17 @@ impl SampleSink for Discard {
 }
 
 /// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, without all branches
-/// or certification, and if timed without geometric errors or dynamics.
+/// or certification, and if timed without dynamics.
 pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
     t.samples > KEPT_SAMPLES && streamable(t, settings)
 }
 
 /// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason (these
 /// stay in memory: `all_branches` follows every branch along the whole path, certification needs
-/// every sample at once, as do a timed trajectory's motion errors and allowed rates of
-/// `geometric_errors:` and the torques of `dynamics:`; an untimed one with `geometric_errors:`
-/// streams).
+/// every sample at once, as do the torques of `dynamics:` of a timed trajectory; one with
+/// `geometric_errors:` streams, timed or not).
 pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'static str> {
-    if settings.geometric.is_some() && t.timing.is_some() {
-        Some("a timed trajectory with geometric_errors")
-    } else if t.all_branches {
+    if t.all_branches {
         Some("a trajectory with all_branches")
     } else if settings.certify {
         Some("a certified trajectory")
@@ -138,6 +140,7 @@ pub fn analyse_streamed(
     let mut stats = PathStats::default();
     let mut peaks = RunningPeaks::default();
     let mut turning = RunningTurning::default();
+    let mut rates = RunningRates::default();
     let mut prev_p: Option<Vector3<f64>> = None;
     let mut s_acc = 0.0;
     // The IK of block b + 1 (sequential: each sample is warm-started from the one before) runs
@@ -186,14 +189,24 @@ pub fn analyse_streamed(
                     motion::add_motion(chain, t, timing, &waypoints, &mut samples).map_err(err)?;
                     peaks.add(&samples);
                 }
-                if settings.geometric.is_some() {
+                if let Some(g) = &settings.geometric {
+                    // Per sample, as the in-memory analysis (nothing on an untimed one).
+                    super::trajectory_errors::add_motion_errors(g, &mut samples).map_err(err)?;
+                    super::trajectory_errors::add_allowed_rates(
+                        g,
+                        settings.scales.as_deref(),
+                        &mut samples,
+                    )
+                    .map_err(err)?;
                     turning.add(&samples);
+                    rates.add(&samples);
                 }
                 stats.add(chain, t.kind, &samples);
                 sink.samples(&samples)?;
                 let mut named = stats.named_samples();
                 named.extend(peaks.candidates());
                 named.extend(turning.candidates());
+                named.extend(rates.candidates());
                 keeper.add(start, samples, &named);
                 Ok(())
             },
@@ -217,7 +230,7 @@ pub fn analyse_streamed(
         timing: timing
             .map(|(spec, timing)| motion::summary(chain, t, spec, &timing, peaks.peaks())),
         turning: turning.turning(),
-        rate_minima: Vec::new(),
+        rate_minima: rates.minima(),
         conditioning: stats.conditioning,
     })
 }
@@ -320,7 +333,9 @@ impl Keeper {
 /// The plotted (and reported) quantities of a sample: joint values, allowed joint errors per
 /// method, row and all rows at once, the condition number, and for a timed trajectory the
 /// components and magnitudes of the tool's velocity, angular velocity, acceleration and angular
-/// acceleration; `None` where undefined.
+/// acceleration; with geometric errors the pose-error figure's bounds and components, and when
+/// timed too the motion-error figure's components of the velocity and acceleration errors
+/// (signed, worst case, RSS); `None` where undefined.
 fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
     let q = s.q.iter().map(|&v| Some(v));
     let tol = s.tolerances.iter().flat_map(|t| {
@@ -365,7 +380,26 @@ fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
             .chain(g.linear.0.iter().copied())
             .map(Some)
     });
-    q.chain(tol).chain(cond).chain(motion).chain(geometric)
+    // The motion-error figure's curves (a timed trajectory with geometric errors): each
+    // component of the velocity and acceleration errors, signed, worst case and RSS (the bands
+    // are drawn at plus and minus these).
+    let motion_errors = s.motion_errors.iter().flat_map(|m| {
+        [
+            &m.velocity,
+            &m.velocity_worst_case,
+            &m.velocity_rss,
+            &m.acceleration,
+            &m.acceleration_worst_case,
+            &m.acceleration_rss,
+        ]
+        .into_iter()
+        .flat_map(|p| p.linear.iter().chain(&p.angular).copied().map(Some))
+    });
+    q.chain(tol)
+        .chain(cond)
+        .chain(motion)
+        .chain(geometric)
+        .chain(motion_errors)
 }
 
 /// Within `chunk`, the indices of the first minimum and the last maximum of every quantity.

@@ -218,8 +218,9 @@ impl serde::Serialize for Samples<'_> {
 
 /// Every output file of an analysis: `(file name, contents)`.
 ///
-/// The JSON summary, a corner table per point, a CSV (except for a streamed trajectory, whose CSV
-/// and `_geometric.csv` [`super::write_analysis`] writes while it is analysed) and two figures (PNG and SVG) per trajectory,
+/// The JSON summary, a corner table per point, a CSV (except for a streamed trajectory, whose CSV,
+/// `_geometric.csv`, `_motion_errors.csv` and `_rates.csv` [`super::write_analysis`] writes while
+/// it is analysed) and two figures (PNG and SVG) per trajectory,
 /// the motion figure of each timed trajectory, and the HTML report.
 ///
 /// # Example
@@ -262,14 +263,15 @@ pub fn output_files(
             ));
         }
     }
-    // The per-sample velocity and acceleration errors (eq. 57): linear, worst case and RSS.
-    for t in &a.trajectories {
+    // The per-sample velocity and acceleration errors (eq. 57): linear, worst case and RSS (a
+    // streamed trajectory's written while it is analysed, as the two below).
+    for t in a.trajectories.iter().filter(|t| !t.reduced()) {
         if let Some(csv) = super::motion_errors::trajectory_csv(t)? {
             files.push((format!("{}_motion_errors.csv", t.name), csv));
         }
     }
     // The allowed joint-rate errors (inverse at velocity level) of timed trajectories.
-    for t in &a.trajectories {
+    for t in a.trajectories.iter().filter(|t| !t.reduced()) {
         if !t.rate_minima.is_empty() {
             let c = super::tables::ctx(a);
             files.push((

@@ -5,6 +5,7 @@
 use super::errors::ErrorUnits;
 use super::tables::table;
 use crate::analysis::motion_errors::{LevelErrors, MotionErrors, Part};
+use crate::analysis::trajectory_errors::SampleMotionErrors;
 use crate::errors::rate_inverse::RateTolerances;
 use crate::model::Chain;
 use serde_json::{Value, json};
@@ -136,54 +137,78 @@ pub fn extend_json(v: &mut Value, m: &MotionErrors) {
 }
 
 /// `<name>_motion_errors.csv` of a timed trajectory with geometric errors (SI, base axes): per
-/// timed sample `sample, u, t_s`, then for the velocity error `dvx .. dwz` and the acceleration
-/// error `dax .. dalphaz` three groups each: `linear_` (first order, signed, `E_va e`),
-/// `worstcase_` (`sum_j |E_ij| |e_j|`) and `rss_` (`sqrt(sum_j (E_ij e_j)^2)`), named
-/// `<group>_<component>_<unit>`. `None` when no sample has motion errors.
+/// timed sample `sample` (its [`crate::analysis::Sample::index`]), `u`, `t_s`, then for the
+/// velocity error `dvx .. dwz` and the acceleration error `dax .. dalphaz` three groups each:
+/// `linear_` (first order, signed, `E_va e`), `worstcase_` (`sum_j |E_ij| |e_j|`) and `rss_`
+/// (`sqrt(sum_j (E_ij e_j)^2)`), named `<group>_<component>_<unit>`. `None` when no sample has
+/// motion errors. (A streamed trajectory's is written while it is analysed:
+/// [`MotionErrorRows`].)
 ///
 /// # Errors
 /// [`crate::Error::InvalidInput`] when the CSV cannot be written (not expected).
 pub fn trajectory_csv(
     t: &crate::analysis::TrajectoryAnalysis,
 ) -> crate::error::Result<Option<Vec<u8>>> {
-    use crate::analysis::trajectory_errors::SampleMotionErrors;
+    use super::trajectory_csv::Rows as _;
     if t.samples.iter().all(|s| s.motion_errors.is_none()) {
         return Ok(None);
     }
-    type Pick = fn(&SampleMotionErrors) -> &Part;
-    let groups: [(&str, &str, [&str; 2], Pick); 6] = [
-        ("linear", "dv", ["m/s", "rad/s"], |m| &m.velocity),
-        ("worstcase", "dv", ["m/s", "rad/s"], |m| {
-            &m.velocity_worst_case
-        }),
-        ("rss", "dv", ["m/s", "rad/s"], |m| &m.velocity_rss),
-        ("linear", "da", ["m/s^2", "rad/s^2"], |m| &m.acceleration),
-        ("worstcase", "da", ["m/s^2", "rad/s^2"], |m| {
-            &m.acceleration_worst_case
-        }),
-        ("rss", "da", ["m/s^2", "rad/s^2"], |m| &m.acceleration_rss),
-    ];
-    let err = |e: csv::Error| crate::Error::InvalidInput(format!("CSV: {e}"));
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut h = vec!["sample".to_string(), "u".into(), "t_s".into()];
-    for (group, level, [lu, au], _) in &groups {
-        let angular = if *level == "dv" { "dw" } else { "dalpha" };
-        h.extend(["x", "y", "z"].map(|a| format!("{group}_{level}{a}_{lu}")));
-        h.extend(["x", "y", "z"].map(|a| format!("{group}_{angular}{a}_{au}")));
-    }
-    w.write_record(&h).map_err(err)?;
-    for (k, s) in t.samples.iter().enumerate() {
-        let (Some(m), Some(e)) = (&s.motion, &s.motion_errors) else {
-            continue;
-        };
-        let mut r = vec![k.to_string(), format!("{}", s.u), format!("{}", m.t)];
-        for (_, _, _, pick) in &groups {
-            let p = pick(e);
-            r.extend(p.linear.iter().chain(&p.angular).map(|v| format!("{v:e}")));
+    let mut out = MotionErrorRows.header()?;
+    MotionErrorRows.rows(&t.samples, &mut out);
+    Ok(Some(out))
+}
+
+/// The groups of `<name>_motion_errors.csv`: name, level, units and the part they show.
+type Pick = fn(&SampleMotionErrors) -> &Part;
+const GROUPS: [(&str, &str, [&str; 2], Pick); 6] = [
+    ("linear", "dv", ["m/s", "rad/s"], |m| &m.velocity),
+    ("worstcase", "dv", ["m/s", "rad/s"], |m| {
+        &m.velocity_worst_case
+    }),
+    ("rss", "dv", ["m/s", "rad/s"], |m| &m.velocity_rss),
+    ("linear", "da", ["m/s^2", "rad/s^2"], |m| &m.acceleration),
+    ("worstcase", "da", ["m/s^2", "rad/s^2"], |m| {
+        &m.acceleration_worst_case
+    }),
+    ("rss", "da", ["m/s^2", "rad/s^2"], |m| &m.acceleration_rss),
+];
+
+/// The lines of `<name>_motion_errors.csv`, one per timed sample with motion errors (the only
+/// place that formats them, in memory or streamed).
+pub(crate) struct MotionErrorRows;
+
+impl super::trajectory_csv::Rows for MotionErrorRows {
+    fn header(&self) -> crate::error::Result<Vec<u8>> {
+        let err = |e: csv::Error| crate::Error::InvalidInput(format!("CSV: {e}"));
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let mut h = vec!["sample".to_string(), "u".into(), "t_s".into()];
+        for (group, level, [lu, au], _) in &GROUPS {
+            let angular = if *level == "dv" { "dw" } else { "dalpha" };
+            h.extend(["x", "y", "z"].map(|a| format!("{group}_{level}{a}_{lu}")));
+            h.extend(["x", "y", "z"].map(|a| format!("{group}_{angular}{a}_{au}")));
         }
-        w.write_record(&r).map_err(err)?;
+        w.write_record(&h).map_err(err)?;
+        w.into_inner()
+            .map_err(|e| crate::Error::InvalidInput(format!("CSV: {e}")))
     }
-    w.into_inner()
-        .map(Some)
-        .map_err(|e| crate::Error::InvalidInput(format!("CSV: {e}")))
+
+    /// Numbers only (never quoted: the text the `csv` crate writes).
+    fn rows(&self, samples: &[crate::analysis::Sample], out: &mut Vec<u8>) {
+        for s in samples {
+            let (Some(m), Some(e)) = (&s.motion, &s.motion_errors) else {
+                continue;
+            };
+            let mut r = super::trajectory_csv::Cells::new(out);
+            r.put(format_args!("{}", s.index));
+            r.put(format_args!("{}", s.u));
+            r.put(format_args!("{}", m.t));
+            for (_, _, _, pick) in &GROUPS {
+                let p = pick(e);
+                for v in p.linear.iter().chain(&p.angular) {
+                    r.put(format_args!("{v:e}"));
+                }
+            }
+            out.push(b'\n');
+        }
+    }
 }

@@ -201,8 +201,9 @@ impl SampleSink for Tee {
 pub struct Written {
     /// The analysis (a streamed trajectory with its kept samples only).
     pub analysis: Analysis,
-    /// The files built in memory, as [`super::output_files`] returns them (without the CSV and
-    /// the `_geometric.csv` of streamed trajectories).
+    /// The files built in memory, as [`super::output_files`] returns them (without the CSV files
+    /// of streamed trajectories, per sample: its own, `_geometric.csv`, `_motion_errors.csv`,
+    /// `_rates.csv`).
     pub files: Vec<(String, Vec<u8>)>,
     /// Every path written, the streamed CSV files last.
     pub paths: Vec<PathBuf>,
@@ -210,8 +211,9 @@ pub struct Written {
 
 /// Runs the analysis of `chain` with `settings` ([`analysis::run_streamed`]) and writes every
 /// output file into `dir`: the CSV of each streamed trajectory
-/// ([`crate::analysis::stream::streams`]), and with geometric errors its `_geometric.csv`, row
-/// block by row block while it is computed, so memory
+/// ([`crate::analysis::stream::streams`]), and with geometric errors its `_geometric.csv` (and
+/// when timed its `_motion_errors.csv` and `_rates.csv`), row block by row block while it is
+/// computed, so memory
 /// does not grow with its samples, and the other files ([`super::output_files`]) afterwards; all
 /// of them are renamed into place together ([`write_atomically_with`]), and an error (also in the
 /// middle of a stream) leaves none of the new files, not even a temporary one.
@@ -242,11 +244,25 @@ pub fn write_analysis(
                 t.timing.is_some(),
             )),
         )];
-        if settings.geometric.is_some() {
+        if let Some(g) = &settings.geometric {
             files.push((
                 format!("{}_geometric.csv", t.name),
                 Box::new(super::geometric::GeometricRows),
             ));
+            // A timed one's velocity and acceleration errors, and with allowed velocity or
+            // acceleration errors its allowed joint-rate errors.
+            if t.timing.is_some() {
+                files.push((
+                    format!("{}_motion_errors.csv", t.name),
+                    Box::new(super::motion_errors::MotionErrorRows),
+                ));
+                if g.allowed_velocity.is_some() || g.allowed_acceleration.is_some() {
+                    files.push((
+                        format!("{}_rates.csv", t.name),
+                        Box::new(super::turning::RatesRows::new(&super::tables::ctx(&head))),
+                    ));
+                }
+            }
         }
         let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
         remove_stale_temporaries(dir, &names);
@@ -279,10 +295,10 @@ pub fn write_analysis(
             .map_err(|_| Error::InvalidInput("CSV: a writer panicked".into()))?,
     );
     // In the settings' order, whatever order the trajectories finished in, each trajectory's
-    // own CSV before its geometric one.
+    // own CSV before its geometric ones.
     let order = |s: &Staged| {
         settings.trajectories.iter().enumerate().find_map(|(i, t)| {
-            ["", "_geometric"]
+            ["", "_geometric", "_motion_errors", "_rates"]
                 .iter()
                 .position(|kind| s.path == dir.join(format!("{}{kind}.csv", t.name)))
                 .map(|k| (i, k))

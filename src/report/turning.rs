@@ -149,59 +149,93 @@ pub(crate) fn rates_text(c: &crate::report::tables::Ctx, t: &TrajectoryAnalysis)
     out
 }
 
-/// `<name>_rates.csv`: per timed sample, level and rule, the all-rows allowed joint-rate (or
-/// joint-acceleration) error of each joint (empty when unconstrained, or when the rule could
-/// not be applied, with the reason in `note`), and the joint value errors held.
+/// `<name>_rates.csv`: per timed sample (`sample` its [`crate::analysis::Sample::index`]), level
+/// and rule, the all-rows allowed joint-rate (or joint-acceleration) error of each joint (empty
+/// when unconstrained, or when the rule could not be applied, with the reason in `note`), and the
+/// joint value errors held. (A streamed trajectory's is written while it is analysed:
+/// [`RatesRows`].)
 ///
 /// # Errors
 /// [`Error::InvalidInput`] when the CSV cannot be written (not expected).
 pub(crate) fn rates_csv(c: &crate::report::tables::Ctx, t: &TrajectoryAnalysis) -> Result<Vec<u8>> {
-    use crate::errors::rate_inverse::Level;
-    use crate::tolerance::Method;
-    let err = |e: csv::Error| Error::InvalidInput(format!("CSV: {e}"));
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut head: Vec<String> = ["sample", "u", "t_s", "level", "method"]
-        .map(String::from)
-        .to_vec();
-    head.extend(c.names.iter().map(|n| format!("{n}_allowed")));
-    head.extend(c.names.iter().map(|n| format!("{n}_held_q")));
-    head.push("note".into());
-    w.write_record(&head).map_err(err)?;
-    for (i, s) in t.samples.iter().enumerate() {
-        let (Some(a), Some(m)) = (&s.allowed_rates, &s.motion) else {
-            continue;
-        };
-        for level in [Level::Velocity, Level::Acceleration] {
-            let list = match level {
-                Level::Velocity => &a.velocity,
-                Level::Acceleration => &a.acceleration,
-            };
-            for method in [Method::EqualErrors, Method::EqualEffects] {
-                let prefix = format!("{} {}:", level.name(), method.title());
-                let note = a.notes.iter().find(|n| n.starts_with(&prefix));
-                let tol = list.iter().find(|t| t.tolerances.method == method);
-                if tol.is_none() && note.is_none() {
-                    continue;
-                }
-                let mut rec = vec![
-                    i.to_string(),
-                    format!("{}", s.u),
-                    format!("{}", m.t),
-                    level.name().to_string(),
-                    method.name().to_string(),
-                ];
-                for j in 0..s.q.len() {
-                    rec.push(
-                        tol.and_then(|t| t.tolerances.combined[j].value())
-                            .map_or(String::new(), |v| format!("{v:e}")),
-                    );
-                }
-                rec.extend(a.held_q.iter().map(|v| format!("{v:e}")));
-                rec.push(note.cloned().unwrap_or_default());
-                w.write_record(&rec).map_err(err)?;
-            }
+    use crate::report::trajectory_csv::Rows as _;
+    let rows = RatesRows::new(c);
+    let mut out = rows.header()?;
+    rows.rows(&t.samples, &mut out);
+    Ok(out)
+}
+
+/// The lines of `<name>_rates.csv` (the only place that formats them, in memory or streamed).
+pub(crate) struct RatesRows {
+    /// The joints' names.
+    names: Vec<String>,
+}
+
+impl RatesRows {
+    /// The rows of a chain shown with `c`.
+    pub(crate) fn new(c: &crate::report::tables::Ctx) -> Self {
+        Self {
+            names: c.names.clone(),
         }
     }
-    w.into_inner()
-        .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
+}
+
+impl crate::report::trajectory_csv::Rows for RatesRows {
+    fn header(&self) -> Result<Vec<u8>> {
+        let err = |e: csv::Error| Error::InvalidInput(format!("CSV: {e}"));
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let mut head: Vec<String> = ["sample", "u", "t_s", "level", "method"]
+            .map(String::from)
+            .to_vec();
+        head.extend(self.names.iter().map(|n| format!("{n}_allowed")));
+        head.extend(self.names.iter().map(|n| format!("{n}_held_q")));
+        head.push("note".into());
+        w.write_record(&head).map_err(err)?;
+        w.into_inner()
+            .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
+    }
+
+    /// Through the `csv` crate (a note may need quoting); writing into `out` cannot fail.
+    fn rows(&self, samples: &[crate::analysis::Sample], out: &mut Vec<u8>) {
+        use crate::errors::rate_inverse::Level;
+        use crate::tolerance::Method;
+        let mut w = csv::Writer::from_writer(out);
+        for s in samples {
+            let (Some(a), Some(m)) = (&s.allowed_rates, &s.motion) else {
+                continue;
+            };
+            for level in [Level::Velocity, Level::Acceleration] {
+                let list = match level {
+                    Level::Velocity => &a.velocity,
+                    Level::Acceleration => &a.acceleration,
+                };
+                for method in [Method::EqualErrors, Method::EqualEffects] {
+                    let prefix = format!("{} {}:", level.name(), method.title());
+                    let note = a.notes.iter().find(|n| n.starts_with(&prefix));
+                    let tol = list.iter().find(|t| t.tolerances.method == method);
+                    if tol.is_none() && note.is_none() {
+                        continue;
+                    }
+                    let mut rec = vec![
+                        s.index.to_string(),
+                        format!("{}", s.u),
+                        format!("{}", m.t),
+                        level.name().to_string(),
+                        method.name().to_string(),
+                    ];
+                    for j in 0..s.q.len() {
+                        rec.push(
+                            tol.and_then(|t| t.tolerances.combined[j].value())
+                                .map_or(String::new(), |v| format!("{v:e}")),
+                        );
+                    }
+                    rec.extend(a.held_q.iter().map(|v| format!("{v:e}")));
+                    rec.push(note.cloned().unwrap_or_default());
+                    // Into a Vec: no I/O error is possible.
+                    let _ = w.write_record(&rec);
+                }
+            }
+        }
+        let _ = w.flush();
+    }
 }

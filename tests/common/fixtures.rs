@@ -32,6 +32,22 @@ pub fn name_of(p: &Path) -> String {
     p.strip_prefix(root()).unwrap_or(p).display().to_string()
 }
 
+/// The `geometric_errors:` section of the bundled R-R-R config (`configs/rrr.yaml`), its YAML
+/// text: its first line, then up to the next top-level key.
+pub fn rrr_geometric_section() -> String {
+    let text = std::fs::read_to_string(repo("configs/rrr.yaml")).unwrap();
+    let start = text.find("\ngeometric_errors:").expect("section") + 1;
+    let mut section = String::new();
+    for (k, line) in text[start..].lines().enumerate() {
+        if k > 0 && line.starts_with(|c: char| c.is_ascii_alphabetic()) {
+            break;
+        }
+        section.push_str(line);
+        section.push('\n');
+    }
+    section
+}
+
 /// The bundled R-R-R (`robots/rrr.urdf`).
 pub fn rrr_urdf() -> PathBuf {
     repo("robots/rrr.urdf")

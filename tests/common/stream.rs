@@ -1,6 +1,7 @@
 //! Checks of a streamed trajectory against the same trajectory analysed in memory.
 
 use chainacc::analysis::settings::Settings;
+use chainacc::analysis::stream::FIGURE_BUCKETS;
 use chainacc::analysis::{self, Sample, TrajectoryAnalysis, trajectory};
 use chainacc::config::LoadedConfig;
 use chainacc::model::Chain;
@@ -75,4 +76,59 @@ pub fn kept_samples_equal(
         );
     }
     streamed.samples.iter().map(|s| s.index).collect()
+}
+
+/// The rows of a CSV text (header first), split at commas (numbers only, or text without commas).
+pub fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::str::from_utf8(text).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+/// The contents of file `name` among `files` (as [`report::output_files`] returns them).
+pub fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
+    &files.iter().find(|(n, _)| n == name).expect(name).1
+}
+
+/// Each of the columns `plotted` of a per-sample CSV (`rows[k]` the row of sample `k`) has its
+/// smallest and its largest value at a `kept` sample, over the whole path and within each of the
+/// figure's stretches (`FIGURE_BUCKETS` equal ones).
+pub fn stretch_extremes_kept(
+    header: &[String],
+    rows: &[Vec<String>],
+    plotted: &[usize],
+    kept: &[usize],
+) {
+    let samples = rows.len();
+    let bucket = samples.div_ceil(FIGURE_BUCKETS);
+    let stretches: Vec<std::ops::Range<usize>> = std::iter::once(0..samples)
+        .chain(
+            (0..samples)
+                .step_by(bucket)
+                .map(|b| b..(b + bucket).min(samples)),
+        )
+        .collect();
+    for &c in plotted {
+        for range in &stretches {
+            let values = || {
+                range
+                    .clone()
+                    .map(|k| (k, rows[k][c].parse::<f64>().unwrap()))
+            };
+            let lo = values().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+            let hi = values().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+            for (k, v) in [lo, hi] {
+                assert!(
+                    kept.iter()
+                        .any(|&i| range.contains(&i) && rows[i][c] == rows[k][c]),
+                    "{}: the extreme {v} (row {k}) of rows {range:?} is at no kept sample",
+                    header[c]
+                );
+            }
+        }
+    }
 }

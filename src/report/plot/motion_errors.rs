@@ -83,7 +83,12 @@ const QUANTITIES: [Quantity; 4] = [
 /// The figure; `None` for a trajectory without motion errors (untimed, or no
 /// `geometric_errors:`).
 pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure> {
-    let time = |k: usize| t.samples[k].motion.as_ref().map_or(f64::NAN, |m| m.t);
+    // The time of the sample of index `k` (a turning value's; kept, when streamed).
+    let time = |k: usize| {
+        t.sample(k)
+            .and_then(|s| s.motion.as_ref())
+            .map_or(f64::NAN, |m| m.t)
+    };
     let points: Vec<(f64, &SampleMotionErrors)> = t
         .samples
         .iter()
