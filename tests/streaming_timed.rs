@@ -184,13 +184,22 @@ fn timed_with_dynamics_stays_in_memory_and_limited() {
     let limit = analysis::stream::MAX_IN_MEMORY_SAMPLES;
     let over = rrr(limit + 1);
     assert!(over.analyze().is_ok_and(|a| a.trajectories[0].reduced()));
-    for (extra, why) in [("dynamics: {}\n", "a timed trajectory with dynamics")] {
+    let with = |extra: &str| {
         let text = format!("{}{extra}", over.text);
-        let cfg = LoadedConfig::parse(text, Source::File("x.yaml".into())).unwrap();
-        let e = cfg.analyze().unwrap_err().to_string();
-        assert!(
-            e.contains(&format!("samples must be at most {limit} for {why}")),
-            "{e}"
-        );
-    }
+        LoadedConfig::parse(text, Source::File("x.yaml".into())).unwrap()
+    };
+    let e = with("dynamics: {}\n").analyze().unwrap_err().to_string();
+    let why = "a timed trajectory with dynamics";
+    assert!(
+        e.contains(&format!("samples must be at most {limit} for {why}")),
+        "{e}"
+    );
+    // With geometric errors it streams (tests/streaming_timed_geometric.rs): no limit.
+    let (_, settings) = with("geometric_errors: { parameters: { joint2.q: 0.01 deg } }\n")
+        .resolve()
+        .unwrap();
+    assert!(analysis::stream::streams(
+        &settings.trajectories[0],
+        &settings
+    ));
 }
