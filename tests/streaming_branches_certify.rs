@@ -178,7 +178,7 @@ fn a_certified_trajectory_streams_as_it_runs_in_memory() {
         .filter(|&c| header[c].starts_with("wholebox_"))
         .collect();
     assert_eq!(plotted.len(), 4 * 3, "{header:?}");
-    common::stream::extremes_kept(&header, &rows, &plotted, &kept);
+    common::stream::stretch_extremes_kept(&header, &rows, &plotted, &kept);
     // The summary's whole-box table and note come from the kept samples: the same text.
     let whole_box = |text: &str| {
         text.lines()

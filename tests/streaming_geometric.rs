@@ -12,23 +12,7 @@ mod common;
 use chainacc::analysis;
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::report;
-
-/// The `geometric_errors:` section of the bundled R-R-R config.
-fn rrr_geometric_section() -> String {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/rrr.yaml")).unwrap();
-    let start = text.find("\ngeometric_errors:").expect("section") + 1;
-    let mut section = String::new();
-    // Its first line, then up to the next top-level key.
-    for (k, line) in text[start..].lines().enumerate() {
-        if k > 0 && line.starts_with(|c: char| c.is_ascii_alphabetic()) {
-            break;
-        }
-        section.push_str(line);
-        section.push('\n');
-    }
-    section
-}
+use common::stream::{file, table};
 
 /// An R-R-R line through P0 (as the bundled AB), untimed, with the bundled geometric errors.
 fn rrr(samples: usize) -> LoadedConfig {
@@ -47,13 +31,9 @@ fn rrr_along(path: &str, samples: usize) -> LoadedConfig {
          {}\
          trajectories:\n  - name: AB\n    {path}\n    samples: {samples}\n",
         env!("CARGO_MANIFEST_DIR"),
-        rrr_geometric_section(),
+        common::fixtures::rrr_geometric_section(),
     );
     LoadedConfig::parse(yaml, Source::File("streaming_geometric.yaml".into())).expect("config")
-}
-
-fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
-    &files.iter().find(|(n, _)| n == name).expect(name).1
 }
 
 #[test]
@@ -202,5 +182,5 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
         .map(|(c, _)| c)
         .collect();
     assert_eq!(plotted.len(), 6 + 3 * 2, "{header:?}");
-    common::stream::extremes_kept(&header, &rows, &plotted, &kept);
+    common::stream::stretch_extremes_kept(&header, &rows, &plotted, &kept);
 }

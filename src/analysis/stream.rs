@@ -9,11 +9,12 @@
 //!   and row and for all rows at once, the condition number, and for a timed trajectory each
 //!   component and the magnitude of the tool's velocity, angular velocity, acceleration and
 //!   angular acceleration, and with `geometric_errors:` the pose-error figure's bounds `|d|`,
-//!   `|delta|` (worst case, 3 sigma, exact) and signed components `dx .. drz`), so that no
-//!   narrow dip (near a singularity) disappears from a figure and every reported extreme is a
-//!   kept sample;
+//!   `|delta|` (worst case, 3 sigma, exact) and signed components `dx .. drz`, and when timed
+//!   too the motion-error figure's components of the velocity and acceleration errors, signed,
+//!   worst case and RSS), so that no narrow dip (near a singularity) disappears from a figure and
+//!   every reported extreme is a kept sample;
 //! - the samples the warnings name (the first near-singular one, ...), those the motion peaks
-//!   name and those the turning values (eq. 58) name.
+//!   name, those the turning values (eq. 58) name and those the rate minima name.
 //!
 //! A timed trajectory is timed once up front ([`crate::kinematics::schedule::timing`], from the
 //! path and the first sample's joint values); each block then gets its motion (in parallel, as
@@ -23,9 +24,14 @@
 //! the last configuration of the block before. The timing summary and the kept samples equal
 //! those of the in-memory analysis.
 //!
-//! An untimed trajectory with `geometric_errors:` gets its pose errors per sample in each block
-//! (as in memory), and its turning values are a running reduction ([`RunningTurning`], the same
-//! first-on-a-tie rule); its `<name>_geometric.csv` is streamed beside its CSV (by the sink).
+//! A trajectory with `geometric_errors:` gets its pose errors per sample in each block (as in
+//! memory), and its turning values are a running reduction ([`RunningTurning`], the same
+//! first-on-a-tie rule); its `<name>_geometric.csv` is streamed beside its CSV (by the sink). A
+//! timed one also gets, after its motion, its velocity and acceleration errors (eq. 57) and its
+//! allowed joint-rate errors per sample in each block (as in memory), which the turning values
+//! cover too; its rate minima are a running reduction ([`RunningRates`], first on a tie, each
+//! naming its sample by [`Sample::index`]); its `<name>_motion_errors.csv` and `<name>_rates.csv`
+//! are streamed too.
 //!
 //! With `all_branches`, every branch of the first sample is followed along the whole path after
 //! the stream, block by block too ([`crate::analysis::branches`]), so the branch table needs no
@@ -34,15 +40,14 @@
 //! figure's dotted whole-box curves are among the kept quantities.
 //!
 //! A trajectory of at most [`KEPT_SAMPLES`] samples is never streamed: it keeps every sample.
-//! Timed trajectories stream only without `geometric_errors:` (their velocity and acceleration
-//! errors, allowed rates and rate minima are not yet reductions over blocks) or `dynamics:` (its
-//! torques and their turning values take every sample); those stay in memory, limited to
+//! Timed trajectories stream only without `dynamics:` (its torques and their turning values
+//! take every sample); those stay in memory, limited to
 //! [`MAX_IN_MEMORY_SAMPLES`].
 
 use crate::analysis::motion::{self, RunningPeaks};
 use crate::analysis::path_stats::PathStats;
 use crate::analysis::result::{Sample, TrajectoryAnalysis};
-use crate::analysis::running_errors::RunningTurning;
+use crate::analysis::running_errors::{RunningRates, RunningTurning};
 use crate::analysis::settings::{Settings, TrajectorySpec};
 use crate::error::{Error, Result};
 use crate::kinematics;
@@ -60,8 +65,8 @@ pub const KEPT_SAMPLES: usize = 1_000;
 /// the maximum of every plotted quantity are kept.
 pub const FIGURE_BUCKETS: usize = 250;
 
-/// The most samples of a trajectory that is not streamed (timed with geometric errors or
-/// dynamics): those keep every sample in memory.
+/// The most samples of a trajectory that is not streamed (timed with dynamics): those keep every
+/// sample in memory.
 pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
 
 /// Samples computed at once (rounded up to whole figure buckets; also the blocks in which every
@@ -95,19 +100,16 @@ impl SampleSink for Discard {
 }
 
 /// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, and if timed without
-/// geometric errors or dynamics.
+/// dynamics.
 pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
     t.samples > KEPT_SAMPLES && streamable(t, settings)
 }
 
 /// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason (these
-/// stay in memory: a timed trajectory's motion errors and allowed rates of `geometric_errors:`
-/// and the torques of `dynamics:` take every sample at once; an untimed one with
-/// `geometric_errors:` streams, so do `all_branches` and certification).
+/// stay in memory: the torques of `dynamics:` of a timed trajectory take every sample at once;
+/// one with `geometric_errors:` streams, timed or not, so do `all_branches` and certification).
 pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'static str> {
-    if settings.geometric.is_some() && t.timing.is_some() {
-        Some("a timed trajectory with geometric_errors")
-    } else if t.timing.is_some() && settings.dynamics.is_some() {
+    if t.timing.is_some() && settings.dynamics.is_some() {
         Some("a timed trajectory with dynamics")
     } else {
         None
@@ -139,6 +141,7 @@ pub fn analyse_streamed(
     let mut stats = PathStats::default();
     let mut peaks = RunningPeaks::default();
     let mut turning = RunningTurning::default();
+    let mut rates = RunningRates::default();
     let mut prev_p: Option<Vector3<f64>> = None;
     let mut s_acc = 0.0;
     // The IK of block b + 1 (sequential: each sample is warm-started from the one before) runs
@@ -187,14 +190,24 @@ pub fn analyse_streamed(
                     motion::add_motion(chain, t, timing, &waypoints, &mut samples).map_err(err)?;
                     peaks.add(&samples);
                 }
-                if settings.geometric.is_some() {
+                if let Some(g) = &settings.geometric {
+                    // Per sample, as the in-memory analysis (nothing on an untimed one).
+                    super::trajectory_errors::add_motion_errors(g, &mut samples).map_err(err)?;
+                    super::trajectory_errors::add_allowed_rates(
+                        g,
+                        settings.scales.as_deref(),
+                        &mut samples,
+                    )
+                    .map_err(err)?;
                     turning.add(&samples);
+                    rates.add(&samples);
                 }
                 stats.add(chain, t.kind, &samples);
                 sink.samples(&samples)?;
                 let mut named = stats.named_samples();
                 named.extend(peaks.candidates());
                 named.extend(turning.candidates());
+                named.extend(rates.candidates());
                 keeper.add(start, samples, &named);
                 Ok(())
             },
@@ -225,7 +238,7 @@ pub fn analyse_streamed(
         timing: timing
             .map(|(spec, timing)| motion::summary(chain, t, spec, &timing, peaks.peaks())),
         turning: turning.turning(),
-        rate_minima: Vec::new(),
+        rate_minima: rates.minima(),
         conditioning: stats.conditioning,
     })
 }
@@ -328,7 +341,9 @@ impl Keeper {
 /// The plotted (and reported) quantities of a sample: joint values, allowed joint errors per
 /// method, row and all rows at once, the condition number, and for a timed trajectory the
 /// components and magnitudes of the tool's velocity, angular velocity, acceleration and angular
-/// acceleration; `None` where undefined.
+/// acceleration; with geometric errors the pose-error figure's bounds and components, and when
+/// timed too the motion-error figure's components of the velocity and acceleration errors
+/// (signed, worst case, RSS); `None` where undefined.
 fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
     let q = s.q.iter().map(|&v| Some(v));
     let tol = s.tolerances.iter().flat_map(|t| {
@@ -373,6 +388,21 @@ fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
             .chain(g.linear.0.iter().copied())
             .map(Some)
     });
+    // The motion-error figure's curves (a timed trajectory with geometric errors): each
+    // component of the velocity and acceleration errors, signed, worst case and RSS (the bands
+    // are drawn at plus and minus these).
+    let motion_errors = s.motion_errors.iter().flat_map(|m| {
+        [
+            &m.velocity,
+            &m.velocity_worst_case,
+            &m.velocity_rss,
+            &m.acceleration,
+            &m.acceleration_worst_case,
+            &m.acceleration_rss,
+        ]
+        .into_iter()
+        .flat_map(|p| p.linear.iter().chain(&p.angular).copied().map(Some))
+    });
     // With certification, the figure's dotted curves (each row's and all rows' whole-box
     // tolerance of each joint) and the note's all-rows first-order scale.
     // A sample without a certificate has as many quantities, all undefined.
@@ -394,6 +424,7 @@ fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
         .chain(cond)
         .chain(motion)
         .chain(geometric)
+        .chain(motion_errors)
         .chain(certified)
 }
 

@@ -1,6 +1,7 @@
 //! Checks of a streamed trajectory against the same trajectory analysed in memory.
 
 use chainacc::analysis::settings::Settings;
+use chainacc::analysis::stream::FIGURE_BUCKETS;
 use chainacc::analysis::{self, Sample, TrajectoryAnalysis, trajectory};
 use chainacc::config::LoadedConfig;
 use chainacc::model::Chain;
@@ -86,7 +87,7 @@ pub fn kept_samples_equal(
     streamed.samples.iter().map(|s| s.index).collect()
 }
 
-/// The rows of a CSV text (header first), split at commas (numbers and empty cells only).
+/// The rows of a CSV text (header first), split at commas (numbers only, or text without commas).
 pub fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
     let text = std::str::from_utf8(text).unwrap();
     let mut lines = text.lines();
@@ -97,12 +98,22 @@ pub fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
     (header, rows)
 }
 
-/// Each of `columns` of the CSV `rows` (of a streamed trajectory) has its smallest and largest
-/// value at a `kept` row, over the whole path and within each of the figure's stretches
-/// ([`chainacc::analysis::stream::FIGURE_BUCKETS`] equal ones).
-pub fn extremes_kept(header: &[String], rows: &[Vec<String>], columns: &[usize], kept: &[usize]) {
+/// The contents of file `name` among `files` (as [`report::output_files`] returns them).
+pub fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
+    &files.iter().find(|(n, _)| n == name).expect(name).1
+}
+
+/// Each of the columns `plotted` of a per-sample CSV (`rows[k]` the row of sample `k`) has its
+/// smallest and its largest value at a `kept` sample, over the whole path and within each of the
+/// figure's stretches (`FIGURE_BUCKETS` equal ones).
+pub fn stretch_extremes_kept(
+    header: &[String],
+    rows: &[Vec<String>],
+    plotted: &[usize],
+    kept: &[usize],
+) {
     let samples = rows.len();
-    let bucket = samples.div_ceil(chainacc::analysis::stream::FIGURE_BUCKETS);
+    let bucket = samples.div_ceil(FIGURE_BUCKETS);
     let stretches: Vec<std::ops::Range<usize>> = std::iter::once(0..samples)
         .chain(
             (0..samples)
@@ -110,7 +121,7 @@ pub fn extremes_kept(header: &[String], rows: &[Vec<String>], columns: &[usize],
                 .map(|b| b..(b + bucket).min(samples)),
         )
         .collect();
-    for &c in columns {
+    for &c in plotted {
         for range in &stretches {
             let values = || {
                 range
