@@ -180,17 +180,14 @@ fn a_timed_redundant_path_streams_its_minimum_norm_path_block_by_block() {
 }
 
 #[test]
-fn timed_with_dynamics_or_geometric_errors_stays_in_memory_and_limited() {
+fn timed_with_geometric_errors_stays_in_memory_and_limited() {
     let limit = analysis::stream::MAX_IN_MEMORY_SAMPLES;
     let over = rrr(limit + 1);
     assert!(over.analyze().is_ok_and(|a| a.trajectories[0].reduced()));
-    for (extra, why) in [
-        ("dynamics: {}\n", "a timed trajectory with dynamics"),
-        (
-            "geometric_errors: { parameters: { joint2.q: 0.01 deg } }\n",
-            "a timed trajectory with geometric_errors",
-        ),
-    ] {
+    for (extra, why) in [(
+        "geometric_errors: { parameters: { joint2.q: 0.01 deg } }\n",
+        "a timed trajectory with geometric_errors",
+    )] {
         let text = format!("{}{extra}", over.text);
         let cfg = LoadedConfig::parse(text, Source::File("x.yaml".into())).unwrap();
         let e = cfg.analyze().unwrap_err().to_string();

@@ -14,14 +14,15 @@
 //! At a point: one state, the analysed branch's `q` with zero rates: the torques are the gravity
 //! torques, and their errors.
 
-use crate::analysis::result::{PointAnalysis, TrajectoryAnalysis};
-use crate::analysis::turning::{Turning, turning};
+use crate::analysis::result::{PointAnalysis, Sample, TrajectoryAnalysis};
+use crate::analysis::turning::{Extreme, Turning, turning};
 use crate::dynamics::allowed_inertial::{AllowedInertialReport, allowed_inertial_at};
 use crate::dynamics::error_set::{ErrorSet, joint_acceleration_error, torque_errors};
 use crate::dynamics::inertial_errors::TorqueErrors;
 use crate::dynamics::{Model, Workspace};
 use crate::error::{Error, Result};
 use crate::model::Chain;
+use rayon::prelude::*;
 
 /// The validated `dynamics:` section.
 #[derive(Debug, Clone)]
@@ -71,7 +72,8 @@ pub struct PointTorques {
 pub struct TrajectoryTorques {
     /// The trajectory's name.
     pub name: String,
-    /// The sample indices with a motion (all of a timed trajectory).
+    /// The sample indices ([`Sample::index`]) with a motion (all of a timed trajectory; of a
+    /// streamed one, its kept samples), in path order.
     pub samples: Vec<usize>,
     /// The time of each (s).
     pub t: Vec<f64>,
@@ -80,8 +82,17 @@ pub struct TrajectoryTorques {
     /// The torques at each.
     pub states: Vec<StateTorques>,
     /// The turning values: `J.tau`, and with errors `J.dtau`, `J.dtau_worst`, `J.dqdd`, and the
-    /// tool's `dax`, `day`, `daz` (m/s^2).
+    /// tool's `dax`, `day`, `daz` (m/s^2); over every sample, also of a streamed trajectory.
     pub turning: Vec<Turning>,
+}
+
+impl TrajectoryTorques {
+    /// The position in `t`, `u` and `states` of sample `index` ([`Sample::index`]), if it is
+    /// there (every sample of a timed trajectory is, unless it was streamed).
+    pub fn position(&self, index: usize) -> Option<usize> {
+        let k = self.samples.partition_point(|&i| i < index);
+        (self.samples.get(k) == Some(&index)).then_some(k)
+    }
 }
 
 /// Everything the `dynamics:` section gives.
@@ -137,54 +148,230 @@ pub fn state_torques(
     })
 }
 
-/// The turning values of a trajectory's torques (see [`TrajectoryTorques::turning`]).
-fn turning_values(chain: &Chain, tt: &TrajectoryTorques) -> Vec<Turning> {
-    let mut out = Vec::new();
-    let t = Some(tt.t.as_slice());
-    let mut push = |name: String, unit: &'static str, v: Vec<f64>| {
-        if let Some(x) = turning(&name, unit, &v, &tt.u, t) {
-            out.push(x);
-        }
-    };
-    for (i, j) in chain.joints().iter().enumerate() {
-        let unit = torque_unit(chain, i);
-        let col = |f: &dyn Fn(&StateTorques) -> Option<f64>| -> Option<Vec<f64>> {
-            tt.states.iter().map(f).collect()
-        };
-        push(
-            format!("{}.tau", j.name),
-            unit,
-            tt.states.iter().map(|s| s.tau[i]).collect(),
-        );
-        if let Some(v) = col(&|s| s.errors.as_ref().map(|e| e.linear[i])) {
-            push(format!("{}.dtau", j.name), unit, v);
-        }
-        if let Some(v) = col(&|s| s.errors.as_ref().map(|e| e.worst_case[i])) {
-            push(format!("{}.dtau_worst", j.name), unit, v);
-        }
-        if let Some(v) = col(&|s| s.joint_acceleration_error.as_ref().map(|a| a[i])) {
-            let unit = if j.kind.is_rotational() {
-                "rad/s^2"
-            } else {
-                "m/s^2"
-            };
-            push(format!("{}.dqdd", j.name), unit, v);
+/// A turning quantity of the torques (see [`TrajectoryTorques::turning`]).
+#[derive(Debug, Clone, Copy)]
+enum Quantity {
+    /// The nominal torque of joint `i`.
+    Tau(usize),
+    /// Its linear error.
+    Dtau(usize),
+    /// Its worst-case error.
+    Worst(usize),
+    /// The joint-acceleration error of joint `i`.
+    Dqdd(usize),
+    /// Component `k` (x, y, z) of the tool acceleration error.
+    Tool(usize),
+}
+
+impl Quantity {
+    /// Its value at state `s` (`None` without parameter errors, except the nominal torque).
+    fn of(self, s: &StateTorques) -> Option<f64> {
+        match self {
+            Self::Tau(i) => Some(s.tau[i]),
+            Self::Dtau(i) => s.errors.as_ref().map(|e| e.linear[i]),
+            Self::Worst(i) => s.errors.as_ref().map(|e| e.worst_case[i]),
+            Self::Dqdd(i) => s.joint_acceleration_error.as_ref().map(|a| a[i]),
+            Self::Tool(k) => s.tool_acceleration_error.map(|a| a[k]),
         }
     }
+}
+
+/// The turning quantities of `chain`'s torques, in their report order: per joint `tau`, `dtau`,
+/// `dtau_worst`, `dqdd`, then the tool's `dax`, `day`, `daz`; with their names and SI units.
+fn quantities(chain: &Chain) -> Vec<(String, &'static str, Quantity)> {
+    let mut out = Vec::new();
+    for (i, j) in chain.joints().iter().enumerate() {
+        let unit = torque_unit(chain, i);
+        let rate = if j.kind.is_rotational() {
+            "rad/s^2"
+        } else {
+            "m/s^2"
+        };
+        out.push((format!("{}.tau", j.name), unit, Quantity::Tau(i)));
+        out.push((format!("{}.dtau", j.name), unit, Quantity::Dtau(i)));
+        out.push((format!("{}.dtau_worst", j.name), unit, Quantity::Worst(i)));
+        out.push((format!("{}.dqdd", j.name), rate, Quantity::Dqdd(i)));
+    }
     for (k, name) in ["dax", "day", "daz"].iter().enumerate() {
-        let v: Option<Vec<f64>> = tt
-            .states
-            .iter()
-            .map(|s| s.tool_acceleration_error.map(|a| a[k]))
-            .collect();
-        if let Some(v) = v {
-            push(name.to_string(), "m/s^2", v);
-        }
+        out.push((name.to_string(), "m/s^2", Quantity::Tool(k)));
     }
     out
 }
 
-/// The torques at every point and along every timed trajectory of an analysis.
+/// The turning values of a trajectory's torques (see [`TrajectoryTorques::turning`]), by one
+/// scan of all its states: a quantity that some state lacks is left out.
+fn turning_values(chain: &Chain, tt: &TrajectoryTorques) -> Vec<Turning> {
+    let t = Some(tt.t.as_slice());
+    quantities(chain)
+        .into_iter()
+        .filter_map(|(name, unit, q)| {
+            let v: Vec<f64> = tt.states.iter().map(|s| q.of(s)).collect::<Option<_>>()?;
+            turning(&name, unit, &v, &tt.u, t)
+        })
+        .collect()
+}
+
+/// The turning values of the torques of a streamed timed trajectory, as a running reduction over
+/// its blocks: the quantities and rules of [`turning_values`] over every sample at once
+/// (non-finite values skipped, the first sample kept on a tie, a quantity some sample lacks left
+/// out), each extreme naming its sample by [`Sample::index`].
+#[derive(Debug, Clone)]
+pub struct RunningTorqueTurning {
+    /// Name, unit and quantity, in report order.
+    quantities: Vec<(String, &'static str, Quantity)>,
+    /// Per quantity, `(max, min)` once a finite value was seen.
+    extremes: Vec<Option<(Extreme, Extreme)>>,
+    /// Per quantity, whether a sample lacked it.
+    missing: Vec<bool>,
+}
+
+impl RunningTorqueTurning {
+    /// No sample seen yet, for the torques of `chain`.
+    pub fn new(chain: &Chain) -> Self {
+        let quantities = quantities(chain);
+        let m = quantities.len();
+        Self {
+            quantities,
+            extremes: vec![None; m],
+            missing: vec![false; m],
+        }
+    }
+
+    /// Takes in the next samples (in path order, after those seen before): those with a motion
+    /// and torques ([`Sample::torques`]).
+    pub fn add(&mut self, samples: &[Sample]) {
+        for s in samples {
+            let (Some(m), Some(st)) = (&s.motion, &s.torques) else {
+                continue;
+            };
+            for ((_, _, q), (slot, missing)) in self
+                .quantities
+                .iter()
+                .zip(self.extremes.iter_mut().zip(&mut self.missing))
+            {
+                let Some(value) = q.of(st) else {
+                    *missing = true;
+                    continue;
+                };
+                if !value.is_finite() {
+                    continue;
+                }
+                let here = Extreme {
+                    value,
+                    sample: s.index,
+                    u: s.u,
+                    t: Some(m.t),
+                };
+                match slot {
+                    None => *slot = Some((here, here)),
+                    Some((hi, lo)) => {
+                        // Strictly larger (smaller): the first sample stays on a tie.
+                        if value > hi.value {
+                            *hi = here;
+                        }
+                        if value < lo.value {
+                            *lo = here;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The samples holding an extreme so far (to be kept).
+    pub fn candidates(&self) -> Vec<usize> {
+        self.extremes
+            .iter()
+            .flatten()
+            .flat_map(|(hi, lo)| [hi.sample, lo.sample])
+            .collect()
+    }
+
+    /// The turning values, in the order of [`turning_values`].
+    pub fn turning(&self) -> Vec<Turning> {
+        self.quantities
+            .iter()
+            .zip(self.extremes.iter().zip(&self.missing))
+            .filter_map(|((name, unit, _), (e, &missing))| {
+                let (max, min) = e.filter(|_| !missing)?;
+                Some(Turning {
+                    name: name.clone(),
+                    unit,
+                    max,
+                    min,
+                })
+            })
+            .collect()
+    }
+}
+
+/// The torques at sample `s` of a trajectory, from its joint values, rates and accelerations
+/// (`None` without a motion: an untimed sample).
+///
+/// # Errors
+/// As [`state_torques`], naming the sample (by [`Sample::index`]).
+pub fn sample_torques(
+    chain: &Chain,
+    d: &DynamicsSettings,
+    ws: &mut Workspace,
+    s: &Sample,
+) -> Result<Option<StateTorques>> {
+    let Some(m) = &s.motion else { return Ok(None) };
+    state_torques(chain, d, ws, [&s.q, &m.qd, &m.qdd])
+        .map(Some)
+        .map_err(|e| Error::InvalidInput(format!("sample {}: dynamics: {e}", s.index)))
+}
+
+/// Sets [`Sample::torques`] of every sample of a block with a motion ([`sample_torques`]), the
+/// samples in parallel (one dynamics workspace per thread).
+///
+/// # Errors
+/// As [`sample_torques`], at the first sample (in path order) that fails.
+pub fn add_torques(chain: &Chain, d: &DynamicsSettings, samples: &mut [Sample]) -> Result<()> {
+    let torques: Vec<Result<Option<StateTorques>>> = samples
+        .par_iter()
+        .map_init(
+            || Workspace::new(&d.model),
+            |ws, s| sample_torques(chain, d, ws, s),
+        )
+        .collect();
+    for (s, t) in samples.iter_mut().zip(torques) {
+        s.torques = t?.map(Box::new);
+    }
+    Ok(())
+}
+
+/// The torques of a streamed trajectory `name` from its kept samples (taking their
+/// [`Sample::torques`]) and the turning values of all its samples (`turning`, from
+/// [`RunningTorqueTurning`]); `None` when no kept sample has torques.
+pub fn kept_torques(
+    name: &str,
+    kept: &mut [Sample],
+    turning: Vec<Turning>,
+) -> Option<TrajectoryTorques> {
+    let mut tt = TrajectoryTorques {
+        name: name.to_string(),
+        samples: Vec::new(),
+        t: Vec::new(),
+        u: Vec::new(),
+        states: Vec::new(),
+        turning,
+    };
+    for s in kept {
+        let (Some(m), Some(st)) = (&s.motion, s.torques.take()) else {
+            continue;
+        };
+        tt.samples.push(s.index);
+        tt.t.push(m.t);
+        tt.u.push(s.u);
+        tt.states.push(*st);
+    }
+    (!tt.states.is_empty()).then_some(tt)
+}
+
+/// The torques at every point and along every timed trajectory of an analysis; for a streamed
+/// trajectory (`streamed[i]` for `trajectories[i]`, when `Some`) the torques its analysis
+/// gathered ([`kept_torques`]).
 ///
 /// # Errors
 /// As [`state_torques`], naming the point or trajectory (and sample).
@@ -193,6 +380,7 @@ pub fn analyse(
     d: &DynamicsSettings,
     points: &[PointAnalysis],
     trajectories: &[TrajectoryAnalysis],
+    streamed: Vec<Option<TrajectoryTorques>>,
 ) -> Result<DynamicsAnalysis> {
     let mut ws = Workspace::new(&d.model);
     let zero = vec![0.0; chain.dof()];
@@ -223,34 +411,14 @@ pub fn analyse(
             allowed_inertial_errors,
         });
     }
+    // A streamed trajectory's torques were gathered while it was analysed.
     let mut out_traj = Vec::new();
-    for tr in trajectories {
-        let mut tt = TrajectoryTorques {
-            name: tr.name.clone(),
-            samples: Vec::new(),
-            t: Vec::new(),
-            u: Vec::new(),
-            states: Vec::new(),
-            turning: Vec::new(),
+    for (tr, done) in trajectories.iter().zip(streamed) {
+        let tt = match done {
+            Some(tt) => Some(tt),
+            None => trajectory_torques(chain, d, &mut ws, tr)?,
         };
-        for (k, s) in tr.samples.iter().enumerate() {
-            let Some(m) = &s.motion else { continue };
-            let st = state_torques(chain, d, &mut ws, [&s.q, &m.qd, &m.qdd]).map_err(|e| {
-                Error::InvalidInput(format!(
-                    "trajectory '{}': sample {k}: dynamics: {e}",
-                    tr.name
-                ))
-            })?;
-            tt.samples.push(k);
-            tt.t.push(m.t);
-            tt.u.push(s.u);
-            tt.states.push(st);
-        }
-        if tt.states.is_empty() {
-            continue;
-        }
-        tt.turning = turning_values(chain, &tt);
-        out_traj.push(tt);
+        out_traj.extend(tt);
     }
     let g = d.model.gravity();
     Ok(DynamicsAnalysis {
@@ -260,4 +428,41 @@ pub fn analyse(
         points: out_points,
         trajectories: out_traj,
     })
+}
+
+/// The torques along trajectory `tr` held in memory, at every sample with a motion, and their
+/// turning values (`None` for an untimed trajectory).
+///
+/// # Errors
+/// As [`sample_torques`], naming the trajectory.
+fn trajectory_torques(
+    chain: &Chain,
+    d: &DynamicsSettings,
+    ws: &mut Workspace,
+    tr: &TrajectoryAnalysis,
+) -> Result<Option<TrajectoryTorques>> {
+    let mut tt = TrajectoryTorques {
+        name: tr.name.clone(),
+        samples: Vec::new(),
+        t: Vec::new(),
+        u: Vec::new(),
+        states: Vec::new(),
+        turning: Vec::new(),
+    };
+    for s in &tr.samples {
+        let Some(m) = &s.motion else { continue };
+        let at = |e: Error| Error::InvalidInput(format!("trajectory '{}': {e}", tr.name));
+        let Some(st) = sample_torques(chain, d, ws, s).map_err(at)? else {
+            continue;
+        };
+        tt.samples.push(s.index);
+        tt.t.push(m.t);
+        tt.u.push(s.u);
+        tt.states.push(st);
+    }
+    if tt.states.is_empty() {
+        return Ok(None);
+    }
+    tt.turning = turning_values(chain, &tt);
+    Ok(Some(tt))
 }

@@ -92,14 +92,15 @@ pub fn run_streamed(
             if stream::streams(t, settings) {
                 stream::analyse_streamed(chain, t, settings, sink(i)?.as_mut())
             } else {
-                trajectory::analyse_trajectory(chain, t, settings)
+                trajectory::analyse_trajectory(chain, t, settings).map(|t| (t, None))
             }
         })
         .collect::<Result<Vec<_>>>()?;
+    let (trajectories, streamed_torques): (Vec<_>, Vec<_>) = trajectories.into_iter().unzip();
     let dynamics = settings
         .dynamics
         .as_ref()
-        .map(|d| dynamic::analyse(chain, d, &points, &trajectories))
+        .map(|d| dynamic::analyse(chain, d, &points, &trajectories, streamed_torques))
         .transpose()?;
     Ok(Analysis {
         points,

@@ -263,6 +263,12 @@ pub struct Sample {
     /// allowed joint-rate (and joint-acceleration) errors at this sample.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub allowed_rates: Option<Box<crate::analysis::trajectory_errors::SampleRates>>,
+    /// With `timing:` and `dynamics:`, on a streamed trajectory only: the torques at this sample,
+    /// from when its block is computed until they are written and reduced (and for a kept sample
+    /// until [`crate::analysis::dynamic::kept_torques`] gathers them). Not in the JSON: the
+    /// torques are reported in [`crate::analysis::dynamic::DynamicsAnalysis`].
+    #[serde(skip)]
+    pub torques: Option<Box<crate::analysis::dynamic::StateTorques>>,
 }
 
 /// The motion at one sample of a timed trajectory (SI units, base axes).

@@ -34,6 +34,7 @@
 //! blocks) or `dynamics:` (its torques and their turning values take every sample); those stay
 //! in memory, limited to [`MAX_IN_MEMORY_SAMPLES`].
 
+use crate::analysis::dynamic::{self, RunningTorqueTurning, TrajectoryTorques};
 use crate::analysis::motion::{self, RunningPeaks};
 use crate::analysis::path_stats::PathStats;
 use crate::analysis::result::{Sample, TrajectoryAnalysis};
@@ -106,8 +107,6 @@ pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'stati
         Some("a trajectory with all_branches")
     } else if settings.certify {
         Some("a certified trajectory")
-    } else if t.timing.is_some() && settings.dynamics.is_some() {
-        Some("a timed trajectory with dynamics")
     } else {
         None
     }
@@ -120,7 +119,10 @@ fn streamable(t: &TrajectorySpec, settings: &Settings) -> bool {
 /// Analyses trajectory `t` block by block, handing every sample to `sink` in path order, and
 /// keeps the samples listed in the [module docs](self). The kept samples, the warnings, the
 /// largest step, the conditioning, the timing summary and the turning values equal those of
-/// [`crate::analysis::trajectory::analyse_trajectory`] on the same trajectory.
+/// [`crate::analysis::trajectory::analyse_trajectory`] on the same trajectory. With `dynamics:`,
+/// a timed trajectory's samples reach the sink with their torques ([`Sample::torques`]), and its
+/// torques are returned too: at the kept samples, with the turning values of every sample (those
+/// of [`dynamic::analyse`] on the trajectory held in memory, restricted to the kept samples).
 ///
 /// # Errors
 /// As [`crate::analysis::trajectory::analyse_trajectory`], and the sink's errors.
@@ -129,7 +131,7 @@ pub fn analyse_streamed(
     t: &TrajectorySpec,
     settings: &Settings,
     sink: &mut dyn SampleSink,
-) -> Result<TrajectoryAnalysis> {
+) -> Result<(TrajectoryAnalysis, Option<TrajectoryTorques>)> {
     let what = format!("trajectory '{}'", t.name);
     let err = |e: Error| Error::InvalidInput(format!("{what}: {e}"));
     let total = t.samples;
@@ -138,6 +140,8 @@ pub fn analyse_streamed(
     let mut stats = PathStats::default();
     let mut peaks = RunningPeaks::default();
     let mut turning = RunningTurning::default();
+    let dynamics = settings.dynamics.as_ref().filter(|_| t.timing.is_some());
+    let mut torque_turning = dynamics.map(|_| RunningTorqueTurning::new(chain));
     let mut prev_p: Option<Vector3<f64>> = None;
     let mut s_acc = 0.0;
     // The IK of block b + 1 (sequential: each sample is warm-started from the one before) runs
@@ -186,6 +190,10 @@ pub fn analyse_streamed(
                     motion::add_motion(chain, t, timing, &waypoints, &mut samples).map_err(err)?;
                     peaks.add(&samples);
                 }
+                if let (Some(d), Some(running)) = (dynamics, torque_turning.as_mut()) {
+                    dynamic::add_torques(chain, d, &mut samples).map_err(err)?;
+                    running.add(&samples);
+                }
                 if settings.geometric.is_some() {
                     turning.add(&samples);
                 }
@@ -194,6 +202,11 @@ pub fn analyse_streamed(
                 let mut named = stats.named_samples();
                 named.extend(peaks.candidates());
                 named.extend(turning.candidates());
+                named.extend(
+                    torque_turning
+                        .iter()
+                        .flat_map(RunningTorqueTurning::candidates),
+                );
                 keeper.add(start, samples, &named);
                 Ok(())
             },
@@ -203,8 +216,10 @@ pub fn analyse_streamed(
         next = ik.transpose().map_err(err)?;
     }
     sink.finish()?;
-    let samples = keeper.kept;
-    Ok(TrajectoryAnalysis {
+    let mut samples = keeper.kept;
+    let torques = torque_turning
+        .and_then(|running| dynamic::kept_torques(&t.name, &mut samples, running.turning()));
+    let analysis = TrajectoryAnalysis {
         name: t.name.clone(),
         kind: t.kind.name(),
         samples_total: total,
@@ -219,7 +234,8 @@ pub fn analyse_streamed(
         turning: turning.turning(),
         rate_minima: Vec::new(),
         conditioning: stats.conditioning,
-    })
+    };
+    Ok((analysis, torques))
 }
 
 /// A block's waypoints, tool points and joint values.
@@ -320,7 +336,8 @@ impl Keeper {
 /// The plotted (and reported) quantities of a sample: joint values, allowed joint errors per
 /// method, row and all rows at once, the condition number, and for a timed trajectory the
 /// components and magnitudes of the tool's velocity, angular velocity, acceleration and angular
-/// acceleration; `None` where undefined.
+/// acceleration, with `geometric_errors:` the pose-error figure's curves, with `dynamics:` the
+/// torque figure's; `None` where undefined.
 fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
     let q = s.q.iter().map(|&v| Some(v));
     let tol = s.tolerances.iter().flat_map(|t| {
@@ -365,7 +382,28 @@ fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
             .chain(g.linear.0.iter().copied())
             .map(Some)
     });
-    q.chain(tol).chain(cond).chain(motion).chain(geometric)
+    // The torque figure's curves: per joint the nominal torque and, with parameter errors, the
+    // band `tau +/- worst case` and `tau + dtau`.
+    let torques = s.torques.iter().flat_map(|st| {
+        (0..st.tau.len()).flat_map(move |i| {
+            let tau = st.tau[i];
+            let band = st.errors.as_ref().map(|e| {
+                [
+                    tau + e.worst_case[i],
+                    tau - e.worst_case[i],
+                    tau + e.linear[i],
+                ]
+            });
+            std::iter::once(tau)
+                .chain(band.into_iter().flatten())
+                .map(Some)
+        })
+    });
+    q.chain(tol)
+        .chain(cond)
+        .chain(motion)
+        .chain(geometric)
+        .chain(torques)
 }
 
 /// Within `chunk`, the indices of the first minimum and the last maximum of every quantity.

@@ -185,6 +185,7 @@ pub(crate) fn samples_along(
                     motion_errors: None,
                     allowed_rates: None,
                     motion: None,
+                    torques: None,
                 })
             },
         )

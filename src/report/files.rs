@@ -218,9 +218,10 @@ impl serde::Serialize for Samples<'_> {
 
 /// Every output file of an analysis: `(file name, contents)`.
 ///
-/// The JSON summary, a corner table per point, a CSV (except for a streamed trajectory, whose CSV
-/// and `_geometric.csv` [`super::write_analysis`] writes while it is analysed) and two figures (PNG and SVG) per trajectory,
-/// the motion figure of each timed trajectory, and the HTML report.
+/// The JSON summary, a corner table per point, a CSV (except for a streamed trajectory, whose CSV,
+/// `_geometric.csv` and `_torques.csv` [`super::write_analysis`] writes while it is analysed) and
+/// two figures (PNG and SVG) per trajectory, the motion figure of each timed trajectory, and the
+/// HTML report.
 ///
 /// # Example
 /// A config with one point and one short trajectory (cheap to analyse):

@@ -201,8 +201,8 @@ impl SampleSink for Tee {
 pub struct Written {
     /// The analysis (a streamed trajectory with its kept samples only).
     pub analysis: Analysis,
-    /// The files built in memory, as [`super::output_files`] returns them (without the CSV and
-    /// the `_geometric.csv` of streamed trajectories).
+    /// The files built in memory, as [`super::output_files`] returns them (without the CSV, the
+    /// `_geometric.csv` and the `_torques.csv` of streamed trajectories).
     pub files: Vec<(String, Vec<u8>)>,
     /// Every path written, the streamed CSV files last.
     pub paths: Vec<PathBuf>,
@@ -210,8 +210,8 @@ pub struct Written {
 
 /// Runs the analysis of `chain` with `settings` ([`analysis::run_streamed`]) and writes every
 /// output file into `dir`: the CSV of each streamed trajectory
-/// ([`crate::analysis::stream::streams`]), and with geometric errors its `_geometric.csv`, row
-/// block by row block while it is computed, so memory
+/// ([`crate::analysis::stream::streams`]), with geometric errors its `_geometric.csv` and if
+/// timed with dynamics its `_torques.csv`, row block by row block while it is computed, so memory
 /// does not grow with its samples, and the other files ([`super::output_files`]) afterwards; all
 /// of them are renamed into place together ([`write_atomically_with`]), and an error (also in the
 /// middle of a stream) leaves none of the new files, not even a temporary one.
@@ -248,6 +248,15 @@ pub fn write_analysis(
                 Box::new(super::geometric::GeometricRows),
             ));
         }
+        if let Some(d) = settings.dynamics.as_ref().filter(|_| t.timing.is_some()) {
+            files.push((
+                format!("{}_torques.csv", t.name),
+                Box::new(super::torques::TorqueRows {
+                    names: head.chain.joints.clone(),
+                    with_errors: d.errors.is_some(),
+                }),
+            ));
+        }
         let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
         remove_stale_temporaries(dir, &names);
         let sinks = files
@@ -279,10 +288,10 @@ pub fn write_analysis(
             .map_err(|_| Error::InvalidInput("CSV: a writer panicked".into()))?,
     );
     // In the settings' order, whatever order the trajectories finished in, each trajectory's
-    // own CSV before its geometric one.
+    // own CSV before its geometric one and its torques.
     let order = |s: &Staged| {
         settings.trajectories.iter().enumerate().find_map(|(i, t)| {
-            ["", "_geometric"]
+            ["", "_geometric", "_torques"]
                 .iter()
                 .position(|kind| s.path == dir.join(format!("{}{kind}.csv", t.name)))
                 .map(|k| (i, k))

@@ -5,7 +5,9 @@
 
 use super::plot::{Dash, Figure, Panel, SHARED_COLOR, Series, WIDTH, joint_color, turning_markers};
 use super::tables::table;
+use super::trajectory_csv::{Cells, Rows};
 use crate::analysis::Analysis;
+use crate::analysis::Sample;
 use crate::analysis::dynamic::{DynamicsAnalysis, StateTorques, TrajectoryTorques};
 use crate::analysis::turning::Turning;
 use crate::error::{Error, Result};
@@ -96,6 +98,22 @@ fn allowed_inertial_heading(
     )
 }
 
+/// Whether the torques `t` are of a streamed trajectory (held at its kept samples only).
+fn streamed(a: &Analysis, t: &TrajectoryTorques) -> bool {
+    a.trajectories
+        .iter()
+        .any(|x| x.name == t.name && x.reduced())
+}
+
+/// The timed samples of the trajectory of the torques `t`: all of a streamed trajectory, else
+/// those `t` holds.
+fn samples(a: &Analysis, t: &TrajectoryTorques) -> usize {
+    a.trajectories
+        .iter()
+        .find(|x| x.name == t.name && x.reduced())
+        .map_or(t.states.len(), |x| x.samples_total)
+}
+
 fn joint_names(a: &Analysis) -> Vec<String> {
     a.chain.joints.clone()
 }
@@ -139,7 +157,7 @@ pub fn summary_text(a: &Analysis) -> String {
             "trajectory {}: turning values along its {} timed samples ({}_torques.csv, \
              {}_torques.png)",
             t.name,
-            t.states.len(),
+            samples(a, t),
             t.name,
             t.name
         );
@@ -153,11 +171,10 @@ pub fn summary_text(a: &Analysis) -> String {
     out
 }
 
-/// The CSV of a trajectory's torques (SI): sample, u, t, then per joint `tau`, and with errors
+/// The header of a trajectory's torque CSV: sample, u, t, then per joint `tau`, and with errors
 /// `dtau` (linear), `dtau_worst`, `dtau_rss`, `dqdd`, then the tool's `dax .. dwz`.
-pub fn trajectory_csv(names: &[String], t: &TrajectoryTorques) -> Result<Vec<u8>> {
+fn csv_header(names: &[String], with_errors: bool) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let with_errors = t.states.iter().all(|s| s.errors.is_some());
     let mut h = vec!["sample".to_string(), "u".into(), "t_s".into()];
     for n in names {
         h.push(format!("{n}_tau"));
@@ -170,27 +187,68 @@ pub fn trajectory_csv(names: &[String], t: &TrajectoryTorques) -> Result<Vec<u8>
     }
     let err = |e: csv::Error| Error::InvalidInput(format!("CSV: {e}"));
     w.write_record(&h).map_err(err)?;
-    for (k, s) in t.states.iter().enumerate() {
-        let mut r = vec![
-            t.samples[k].to_string(),
-            format!("{:.6}", t.u[k]),
-            format!("{}", t.t[k]),
-        ];
-        for i in 0..names.len() {
-            r.push(format!("{:e}", s.tau[i]));
-            if let (Some(e), Some(a)) = (&s.errors, &s.joint_acceleration_error) {
-                for v in [e.linear[i], e.worst_case[i], e.rss[i], a[i]] {
-                    r.push(format!("{v:e}"));
-                }
-            }
-        }
-        if let Some(tool) = s.tool_acceleration_error.filter(|_| with_errors) {
-            r.extend(tool.iter().map(|v| format!("{v:e}")));
-        }
-        w.write_record(&r).map_err(err)?;
-    }
     w.into_inner()
         .map_err(|e| Error::InvalidInput(format!("CSV: {e}")))
+}
+
+/// Appends the line of the torques `s` at sample `sample` (path parameter `u`, time `t`) to
+/// `out`, in the order of [`csv_header`] (the only place that formats a torque CSV row, held in
+/// memory or streamed).
+fn csv_row(out: &mut Vec<u8>, sample: usize, u: f64, t: f64, s: &StateTorques, with_errors: bool) {
+    let mut r = Cells::new(out);
+    r.put(format_args!("{sample}"));
+    r.put(format_args!("{u:.6}"));
+    r.put(format_args!("{t}"));
+    for (i, tau) in s.tau.iter().enumerate() {
+        r.put(format_args!("{tau:e}"));
+        if let (Some(e), Some(a)) = (&s.errors, &s.joint_acceleration_error) {
+            for v in [e.linear[i], e.worst_case[i], e.rss[i], a[i]] {
+                r.put(format_args!("{v:e}"));
+            }
+        }
+    }
+    if let Some(tool) = s.tool_acceleration_error.filter(|_| with_errors) {
+        for v in tool {
+            r.put(format_args!("{v:e}"));
+        }
+    }
+    out.push(b'\n');
+}
+
+/// The CSV of the torques of a trajectory held in memory (SI; a streamed trajectory's is written
+/// while it is analysed, by [`TorqueRows`]): the columns of [`csv_header`], a row per state.
+///
+/// # Errors
+/// A CSV error.
+pub fn trajectory_csv(names: &[String], t: &TrajectoryTorques) -> Result<Vec<u8>> {
+    let with_errors = t.states.iter().all(|s| s.errors.is_some());
+    let mut out = csv_header(names, with_errors)?;
+    for (k, s) in t.states.iter().enumerate() {
+        csv_row(&mut out, t.samples[k], t.u[k], t.t[k], s, with_errors);
+    }
+    Ok(out)
+}
+
+/// The lines of a streamed trajectory's torque CSV (`<trajectory>_torques.csv`, the columns of
+/// [`trajectory_csv`]): a row per sample with a motion and torques ([`Sample::torques`]).
+pub(crate) struct TorqueRows {
+    /// The joints' names.
+    pub(crate) names: Vec<String>,
+    /// Whether the parameter errors' columns are there (`dynamics.errors` given).
+    pub(crate) with_errors: bool,
+}
+
+impl Rows for TorqueRows {
+    fn header(&self) -> Result<Vec<u8>> {
+        csv_header(&self.names, self.with_errors)
+    }
+    fn rows(&self, samples: &[Sample], out: &mut Vec<u8>) {
+        for s in samples {
+            if let (Some(m), Some(st)) = (&s.motion, &s.torques) {
+                csv_row(out, s.index, s.u, m.t, st, self.with_errors);
+            }
+        }
+    }
 }
 
 /// The torques of a trajectory against time, one panel per joint: the nominal torque and, with
@@ -245,7 +303,11 @@ pub fn trajectory_figure(d: &DynamicsAnalysis, names: &[String], t: &TrajectoryT
                     .turning
                     .iter()
                     .filter(|r| r.name == format!("{n}.tau"))
-                    .flat_map(|r| turning_markers(r, joint_color(i), |k| t.t[k], |v| v))
+                    .flat_map(|r| {
+                        // By sample index: a streamed trajectory holds its kept samples only.
+                        let x = |k| t.position(k).map_or(f64::NAN, |p| t.t[p]);
+                        turning_markers(r, joint_color(i), x, |v| v)
+                    })
                     .collect(),
             }
         })
@@ -276,10 +338,13 @@ pub fn files(a: &Analysis) -> Result<Vec<(String, Vec<u8>)>> {
     let names = joint_names(a);
     let mut out = Vec::new();
     for t in &d.trajectories {
-        out.push((
-            format!("{}_torques.csv", t.name),
-            trajectory_csv(&names, t)?,
-        ));
+        // A streamed trajectory's CSV is written while it is analysed (write_analysis).
+        if !streamed(a, t) {
+            out.push((
+                format!("{}_torques.csv", t.name),
+                trajectory_csv(&names, t)?,
+            ));
+        }
         let r = trajectory_figure(d, &names, t).render()?;
         out.push((format!("{}_torques.png", t.name), r.png));
         out.push((format!("{}_torques.svg", t.name), r.svg.into_bytes()));
