@@ -466,3 +466,98 @@ fn trajectory_torques(
     tt.turning = turning_values(chain, &tt);
     Ok(Some(tt))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{LoadedConfig, Source};
+
+    /// Block by block, the turning values of the torques equal those of one scan of every state
+    /// ([`turning_values`]), ties included: the samples of a short timed R-R-R line with the
+    /// bundled parameter errors, each repeated (equal values at two samples) and the path walked
+    /// back.
+    #[test]
+    fn running_torque_turning_values_equal_one_scan_ties_included() {
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/rrr.yaml"))
+                .unwrap();
+        let section = &text[text.find("\ndynamics:").unwrap() + 1..];
+        let yaml = format!(
+            "robot: {{ urdf: {}/robots/rrr.urdf }}\n\
+             allowed: {{ x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }}\n\
+             trajectories:\n  - name: AB\n    line: {{ from: [-0.5, 1.5, 1.5], to: [0.0, 1.6, 1.4] }}\n    \
+             samples: 9\n    seed: [0.26, 0.64, -1.37]\n    timing: {{ duration: 2 s, profile: quintic }}\n{section}",
+            env!("CARGO_MANIFEST_DIR"),
+        );
+        let cfg = LoadedConfig::parse(yaml, Source::File("x.yaml".into())).unwrap();
+        let (chain, settings) = cfg.resolve().unwrap();
+        let a = cfg.analyze().unwrap();
+        let tt = &a.dynamics.as_ref().unwrap().trajectories[0];
+        let one: Vec<Sample> = a.trajectories[0]
+            .samples
+            .iter()
+            .zip(&tt.states)
+            .map(|(s, st)| Sample {
+                torques: Some(Box::new(st.clone())),
+                ..s.clone()
+            })
+            .collect();
+        // Forth with each sample twice, then back: every value at two or more samples.
+        let mut samples: Vec<Sample> = one
+            .iter()
+            .flat_map(|s| [s.clone(), s.clone()])
+            .chain(one.iter().rev().cloned())
+            .collect();
+        for (k, s) in samples.iter_mut().enumerate() {
+            s.index = k;
+        }
+        let all = TrajectoryTorques {
+            name: "AB".into(),
+            samples: (0..samples.len()).collect(),
+            t: samples
+                .iter()
+                .map(|s| s.motion.as_ref().unwrap().t)
+                .collect(),
+            u: samples.iter().map(|s| s.u).collect(),
+            states: samples
+                .iter()
+                .map(|s| *s.torques.clone().unwrap())
+                .collect(),
+            turning: Vec::new(),
+        };
+        let expected = turning_values(&chain, &all);
+        assert_eq!(expected.len(), 3 * 4 + 3);
+        // The doubled path's first extreme is at twice the sample of the single one.
+        let doubled: Vec<Turning> = tt
+            .turning
+            .iter()
+            .map(|r| {
+                let mut r = r.clone();
+                r.max.sample *= 2;
+                r.min.sample *= 2;
+                r
+            })
+            .collect();
+        assert_eq!(expected, doubled);
+        for block in [1, 2, 3, 5, samples.len()] {
+            let mut running = RunningTorqueTurning::new(&chain);
+            for chunk in samples.chunks(block) {
+                running.add(chunk);
+            }
+            assert_eq!(running.turning(), expected, "blocks of {block}");
+            for r in &expected {
+                assert!(running.candidates().contains(&r.max.sample));
+                assert!(running.candidates().contains(&r.min.sample));
+            }
+        }
+        // Torques computed per sample in parallel are those of the serial analysis.
+        let mut again = a.trajectories[0].samples.clone();
+        add_torques(&chain, settings.dynamics.as_ref().unwrap(), &mut again).unwrap();
+        for (s, st) in again.iter().zip(&tt.states) {
+            assert_eq!(
+                serde_json::to_value(s.torques.as_deref().unwrap()).unwrap(),
+                serde_json::to_value(st).unwrap()
+            );
+        }
+    }
+}

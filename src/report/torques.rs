@@ -410,3 +410,73 @@ pub(crate) fn html(a: &Analysis, out: &mut String) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::LoadedConfig;
+
+    /// The torque CSV, written cell by cell, is what the `csv` crate writes of the same cells
+    /// (`{:e}` numbers, `u` with 6 decimals, `t` in full): with parameter errors (the bundled
+    /// R-R-R's timed passes) and without.
+    #[test]
+    fn torque_csv_is_what_the_csv_crate_writes() {
+        let cfg = LoadedConfig::from_file("configs/rrr.yaml").unwrap();
+        let a = cfg.analyze().unwrap();
+        let names = joint_names(&a);
+        let d = a.dynamics.as_ref().unwrap();
+        let mut without = d.trajectories[0].clone();
+        for s in &mut without.states {
+            s.errors = None;
+            s.joint_acceleration_error = None;
+            s.tool_acceleration_error = None;
+        }
+        for t in d.trajectories.iter().chain([&without]) {
+            let with_errors = t.states[0].errors.is_some();
+            let mut w = csv::Writer::from_writer(Vec::new());
+            let mut h = vec!["sample".to_string(), "u".into(), "t_s".into()];
+            for n in &names {
+                h.push(format!("{n}_tau"));
+                if with_errors {
+                    h.extend(
+                        ["dtau", "dtau_worst", "dtau_rss", "dqdd"].map(|x| format!("{n}_{x}")),
+                    );
+                }
+            }
+            if with_errors {
+                h.extend(["dax", "day", "daz", "dwx", "dwy", "dwz"].map(String::from));
+            }
+            w.write_record(&h).unwrap();
+            for (k, s) in t.states.iter().enumerate() {
+                let mut r = vec![
+                    t.samples[k].to_string(),
+                    format!("{:.6}", t.u[k]),
+                    format!("{}", t.t[k]),
+                ];
+                for i in 0..names.len() {
+                    r.push(format!("{:e}", s.tau[i]));
+                    if let (Some(e), Some(a)) = (&s.errors, &s.joint_acceleration_error) {
+                        r.extend(
+                            [e.linear[i], e.worst_case[i], e.rss[i], a[i]]
+                                .map(|v| format!("{v:e}")),
+                        );
+                    }
+                }
+                r.extend(
+                    s.tool_acceleration_error
+                        .iter()
+                        .flatten()
+                        .map(|v| format!("{v:e}")),
+                );
+                w.write_record(&r).unwrap();
+            }
+            let expected = w.into_inner().unwrap();
+            assert_eq!(
+                String::from_utf8(trajectory_csv(&names, t).unwrap()).unwrap(),
+                String::from_utf8(expected).unwrap(),
+                "{}",
+                t.name
+            );
+        }
+    }
+}
