@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 
 /// The most samples one trajectory may have. A streamed trajectory ([`super::stream`]) keeps a
 /// bounded set of samples in memory, whatever its length; one that is not streamed (with all
-/// branches or certification, or timed with geometric errors or dynamics) is limited to
+/// branches or certification, or timed with geometric errors) is limited to
 /// [`super::stream::MAX_IN_MEMORY_SAMPLES`].
 pub const MAX_TRAJECTORY_SAMPLES: usize = 10_000_000;
 
@@ -219,7 +219,7 @@ impl Settings {
             return Err(Error::InvalidInput(format!(
                 "{what}: samples must be at most {in_memory} for {why} (every sample is kept in \
                  memory; only trajectories without all_branches or certification, and timed \
-                 ones without geometric_errors or dynamics, are streamed, up to \
+                 ones without geometric_errors, are streamed, up to \
                  {MAX_TRAJECTORY_SAMPLES}), got {}",
                 t.samples
             )));

@@ -9,11 +9,12 @@
 //!   and row and for all rows at once, the condition number, and for a timed trajectory each
 //!   component and the magnitude of the tool's velocity, angular velocity, acceleration and
 //!   angular acceleration, and with `geometric_errors:` the pose-error figure's bounds `|d|`,
-//!   `|delta|` (worst case, 3 sigma, exact) and signed components `dx .. drz`), so that no
+//!   `|delta|` (worst case, 3 sigma, exact) and signed components `dx .. drz`, and with
+//!   `dynamics:` the torque figure's curves), so that no
 //!   narrow dip (near a singularity) disappears from a figure and every reported extreme is a
 //!   kept sample;
 //! - the samples the warnings name (the first near-singular one, ...), those the motion peaks
-//!   name and those the turning values (eq. 58) name.
+//!   name and those the turning values (eq. 58, and of the torques eq. 41) name.
 //!
 //! A timed trajectory is timed once up front ([`crate::kinematics::schedule::timing`], from the
 //! path and the first sample's joint values); each block then gets its motion (in parallel, as
@@ -27,12 +28,20 @@
 //! (as in memory), and its turning values are a running reduction ([`RunningTurning`], the same
 //! first-on-a-tie rule); its `<name>_geometric.csv` is streamed beside its CSV (by the sink).
 //!
+//! A timed trajectory with `dynamics:` gets the torques and their errors of each block's samples
+//! ([`dynamic::add_torques`], in parallel, one dynamics workspace per thread; [`Sample::torques`]),
+//! and their turning values (eq. 41) are a running reduction ([`RunningTorqueTurning`], first on a
+//! tie, the samples they name kept); its `<name>_torques.csv` is streamed beside its CSV (by the
+//! sink), the torque figure's curves (each joint's torque and, with parameter errors, its band
+//! `tau +/- worst case` and `tau + dtau`) are among the quantities whose per-bucket extremes are
+//! kept, and its [`TrajectoryTorques`] hold the kept samples' torques and the turning values of
+//! every sample ([`dynamic::kept_torques`]).
+//!
 //! A trajectory of at most [`KEPT_SAMPLES`] samples is never streamed: it keeps every sample.
 //! Streaming applies to trajectories without `all_branches` (every branch followed along the
 //! whole path) or certification, and to timed ones only without `geometric_errors:` (their
 //! velocity and acceleration errors, allowed rates and rate minima are not yet reductions over
-//! blocks) or `dynamics:` (its torques and their turning values take every sample); those stay
-//! in memory, limited to [`MAX_IN_MEMORY_SAMPLES`].
+//! blocks); those stay in memory, limited to [`MAX_IN_MEMORY_SAMPLES`].
 
 use crate::analysis::dynamic::{self, RunningTorqueTurning, TrajectoryTorques};
 use crate::analysis::motion::{self, RunningPeaks};
@@ -57,7 +66,7 @@ pub const KEPT_SAMPLES: usize = 1_000;
 pub const FIGURE_BUCKETS: usize = 250;
 
 /// The most samples of a trajectory that is not streamed (with all branches or certification, or
-/// timed with geometric errors or dynamics): those keep every sample in memory.
+/// timed with geometric errors): those keep every sample in memory.
 pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
 
 /// Samples computed at once (rounded up to whole figure buckets).
@@ -90,7 +99,7 @@ impl SampleSink for Discard {
 }
 
 /// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, without all branches
-/// or certification, and if timed without geometric errors or dynamics.
+/// or certification, and if timed without geometric errors.
 pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
     t.samples > KEPT_SAMPLES && streamable(t, settings)
 }
@@ -98,8 +107,8 @@ pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
 /// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason (these
 /// stay in memory: `all_branches` follows every branch along the whole path, certification needs
 /// every sample at once, as do a timed trajectory's motion errors and allowed rates of
-/// `geometric_errors:` and the torques of `dynamics:`; an untimed one with `geometric_errors:`
-/// streams).
+/// `geometric_errors:`; an untimed one with `geometric_errors:` and a timed one with `dynamics:`
+/// stream).
 pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'static str> {
     if settings.geometric.is_some() && t.timing.is_some() {
         Some("a timed trajectory with geometric_errors")
