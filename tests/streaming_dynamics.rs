@@ -254,10 +254,25 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
         assert_eq!(ps.series.len(), pf.series.len());
     }
 
-    // Every curve of the torque figure (per joint the nominal torque and, with errors, tau +/-
-    // worst case and tau + linear, as the figure computes them) has its smallest and largest
-    // value at a kept row, over the whole path and within each of the figure's stretches.
-    let mut curves: Vec<Box<dyn Fn(&[f64]) -> f64>> = Vec::new();
+    torque_curves_extremes_kept(&header, &rows, joints, with_errors, &kept);
+}
+
+/// A curve of the torque figure, from a row of the torque CSV.
+type Curve = Box<dyn Fn(&[f64]) -> f64>;
+
+/// Every curve of the torque figure (per joint the nominal torque and, with errors, tau +/-
+/// worst case and tau + linear, as the figure computes them, from the rows of the torque CSV) has
+/// its smallest and largest value at a `kept` row, over the whole path and within each of the
+/// figure's stretches.
+fn torque_curves_extremes_kept(
+    header: &[&str],
+    rows: &[Vec<f64>],
+    joints: &[String],
+    with_errors: bool,
+    kept: &[usize],
+) {
+    let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let mut curves: Vec<Curve> = Vec::new();
     for j in joints {
         let tau = column(&format!("{j}_tau"));
         curves.push(Box::new(move |r| r[tau]));
@@ -271,12 +286,12 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
             curves.push(Box::new(move |r| r[tau] + r[lin]));
         }
     }
-    let bucket = samples.div_ceil(FIGURE_BUCKETS);
-    let stretches: Vec<std::ops::Range<usize>> = std::iter::once(0..samples)
+    let bucket = rows.len().div_ceil(FIGURE_BUCKETS);
+    let stretches: Vec<std::ops::Range<usize>> = std::iter::once(0..rows.len())
         .chain(
-            (0..samples)
+            (0..rows.len())
                 .step_by(bucket)
-                .map(|b| b..(b + bucket).min(samples)),
+                .map(|b| b..(b + bucket).min(rows.len())),
         )
         .collect();
     // How many stretches hold an extreme at neither of their ends (the curves turn inside).
@@ -299,4 +314,18 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
         }
     }
     assert!(inside > 0);
+}
+
+/// Over the in-memory limit, a timed trajectory with `dynamics:` is accepted (it streams); it was
+/// refused while its torques needed every sample at once.
+#[test]
+fn a_timed_trajectory_with_dynamics_over_the_in_memory_limit_is_accepted() {
+    let samples = analysis::stream::MAX_IN_MEMORY_SAMPLES + 1;
+    let cfg = rrr_along(LINE, samples, &rrr_dynamics_section());
+    let (chain, settings) = cfg.resolve().unwrap();
+    settings.check(&chain).unwrap();
+    assert!(analysis::stream::streams(
+        &settings.trajectories[0],
+        &settings
+    ));
 }

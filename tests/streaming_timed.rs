@@ -184,16 +184,15 @@ fn timed_with_geometric_errors_stays_in_memory_and_limited() {
     let limit = analysis::stream::MAX_IN_MEMORY_SAMPLES;
     let over = rrr(limit + 1);
     assert!(over.analyze().is_ok_and(|a| a.trajectories[0].reduced()));
-    for (extra, why) in [(
-        "geometric_errors: { parameters: { joint2.q: 0.01 deg } }\n",
-        "a timed trajectory with geometric_errors",
-    )] {
-        let text = format!("{}{extra}", over.text);
-        let cfg = LoadedConfig::parse(text, Source::File("x.yaml".into())).unwrap();
-        let e = cfg.analyze().unwrap_err().to_string();
-        assert!(
-            e.contains(&format!("samples must be at most {limit} for {why}")),
-            "{e}"
-        );
-    }
+    let text = format!(
+        "{}geometric_errors: {{ parameters: {{ joint2.q: 0.01 deg }} }}\n",
+        over.text
+    );
+    let cfg = LoadedConfig::parse(text, Source::File("x.yaml".into())).unwrap();
+    let e = cfg.analyze().unwrap_err().to_string();
+    let why = "a timed trajectory with geometric_errors";
+    assert!(
+        e.contains(&format!("samples must be at most {limit} for {why}")),
+        "{e}"
+    );
 }
