@@ -29,10 +29,7 @@ fn config(samples: usize, to: [f64; 2]) -> LoadedConfig {
 fn streamed_csv_equals_the_in_memory_one_and_the_kept_samples_hold_the_minima() {
     let cfg = config(SAMPLES, [0.0, 1.5]);
     let (chain, settings) = cfg.resolve().unwrap();
-    assert!(analysis::stream::streams(
-        &settings.trajectories[0],
-        &settings
-    ));
+    assert!(analysis::stream::streams(&settings.trajectories[0]));
     let dir = tempfile::tempdir().unwrap();
     let w = report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()).unwrap();
     let csv = std::fs::read(dir.path().join("AB.csv")).unwrap();
@@ -153,10 +150,7 @@ fn a_failure_in_the_middle_of_the_stream_leaves_no_file() {
     // The line leaves the reach of the arm after about 19,000 samples (a few blocks streamed).
     let cfg = config(20_000, [-0.5, 1.58]);
     let (chain, settings) = cfg.resolve().unwrap();
-    assert!(analysis::stream::streams(
-        &settings.trajectories[0],
-        &settings
-    ));
+    assert!(analysis::stream::streams(&settings.trajectories[0]));
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("AB.csv"), "old\n").unwrap();
     let fresh = dir.path().join("new");

@@ -179,27 +179,28 @@ fn a_timed_redundant_path_streams_its_minimum_norm_path_block_by_block() {
     streamed_equals_in_memory(&ur5(samples), samples, "minimum-norm path");
 }
 
+/// Whatever a long timed trajectory asks for (dynamics, geometric errors, certification, every
+/// branch), it is accepted beyond the 10^5 samples that once had to fit in memory, and streamed.
 #[test]
-fn timed_with_dynamics_stays_in_memory_and_limited() {
-    let limit = analysis::stream::MAX_IN_MEMORY_SAMPLES;
-    let over = rrr(limit + 1);
-    assert!(over.analyze().is_ok_and(|a| a.trajectories[0].reduced()));
-    let with = |extra: &str| {
-        let text = format!("{}{extra}", over.text);
-        LoadedConfig::parse(text, Source::File("x.yaml".into())).unwrap()
-    };
-    let e = with("dynamics: {}\n").analyze().unwrap_err().to_string();
-    let why = "a timed trajectory with dynamics";
-    assert!(
-        e.contains(&format!("samples must be at most {limit} for {why}")),
-        "{e}"
-    );
-    // With geometric errors it streams (tests/streaming_timed_geometric.rs): no limit.
-    let (_, settings) = with("geometric_errors: { parameters: { joint2.q: 0.01 deg } }\n")
-        .resolve()
-        .unwrap();
-    assert!(analysis::stream::streams(
-        &settings.trajectories[0],
-        &settings
-    ));
+fn every_long_trajectory_is_accepted_and_streamed() {
+    let over = rrr(200_001);
+    for (top, trajectory) in [
+        ("dynamics: {}\n", ""),
+        (
+            "geometric_errors: { parameters: { joint2.q: 0.01 deg } }\n",
+            "",
+        ),
+        ("certify: true\n", ""),
+        ("", "    all_branches: true\n"),
+    ] {
+        let text = format!("{top}{}{trajectory}", over.text);
+        let cfg = LoadedConfig::parse(text, Source::File("x.yaml".into())).unwrap();
+        let (chain, settings) = cfg.resolve().unwrap();
+        settings
+            .check(&chain)
+            .unwrap_or_else(|e| panic!("{top}{trajectory}: {e}"));
+        let spec = &settings.trajectories[0];
+        assert_eq!(spec.samples, 200_001);
+        assert!(analysis::stream::streams(spec), "{top}{trajectory}");
+    }
 }

@@ -89,17 +89,18 @@ pub fn run_streamed(
         .par_iter()
         .enumerate()
         .map(|(i, t)| {
-            if stream::streams(t, settings) {
+            if stream::streams(t) {
                 stream::analyse_streamed(chain, t, settings, sink(i)?.as_mut())
             } else {
-                trajectory::analyse_trajectory(chain, t, settings)
+                trajectory::analyse_trajectory(chain, t, settings).map(|t| (t, None))
             }
         })
         .collect::<Result<Vec<_>>>()?;
+    let (trajectories, streamed_torques): (Vec<_>, Vec<_>) = trajectories.into_iter().unzip();
     let dynamics = settings
         .dynamics
         .as_ref()
-        .map(|d| dynamic::analyse(chain, d, &points, &trajectories))
+        .map(|d| dynamic::analyse(chain, d, &points, &trajectories, streamed_torques))
         .transpose()?;
     Ok(Analysis {
         points,

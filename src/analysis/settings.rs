@@ -14,10 +14,8 @@ use crate::tolerance::{Allowed, Method, check_scales, mixed_units_error};
 use crate::units::DisplayUnits;
 use nalgebra::Vector3;
 
-/// The most samples one trajectory may have. A streamed trajectory ([`super::stream`]) keeps a
-/// bounded set of samples in memory, whatever its length; one that is not streamed (timed with
-/// dynamics) is limited to
-/// [`super::stream::MAX_IN_MEMORY_SAMPLES`].
+/// The most samples one trajectory may have. A long trajectory is streamed ([`super::stream`]):
+/// it keeps a bounded set of samples in memory, whatever its length.
 pub const MAX_TRAJECTORY_SAMPLES: usize = 10_000_000;
 
 /// The most Monte Carlo samples per set of tolerances (memory: 8 bytes per sample and measure).
@@ -209,17 +207,6 @@ impl Settings {
         if t.samples > MAX_TRAJECTORY_SAMPLES {
             return Err(Error::InvalidInput(format!(
                 "{what}: samples must be at most {MAX_TRAJECTORY_SAMPLES}, got {}",
-                t.samples
-            )));
-        }
-        let in_memory = super::stream::MAX_IN_MEMORY_SAMPLES;
-        if t.samples > in_memory
-            && let Some(why) = super::stream::not_streamable(t, self)
-        {
-            return Err(Error::InvalidInput(format!(
-                "{what}: samples must be at most {in_memory} for {why} (every sample is kept in \
-                 memory; timed trajectories are streamed only without dynamics, up to \
-                 {MAX_TRAJECTORY_SAMPLES}), got {}",
                 t.samples
             )));
         }

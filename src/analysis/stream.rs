@@ -11,10 +11,11 @@
 //!   angular acceleration, and with `geometric_errors:` the pose-error figure's bounds `|d|`,
 //!   `|delta|` (worst case, 3 sigma, exact) and signed components `dx .. drz`, and when timed
 //!   too the motion-error figure's components of the velocity and acceleration errors, signed,
-//!   worst case and RSS), so that no narrow dip (near a singularity) disappears from a figure and
-//!   every reported extreme is a kept sample;
+//!   worst case and RSS, and with `dynamics:` the torque figure's curves), so that no narrow dip
+//!   (near a singularity) disappears from a figure and every reported extreme is a kept sample;
 //! - the samples the warnings name (the first near-singular one, ...), those the motion peaks
-//!   name, those the turning values (eq. 58) name and those the rate minima name.
+//!   name, those the turning values (eq. 58, and of the torques eq. 41) name and those the rate
+//!   minima name.
 //!
 //! A timed trajectory is timed once up front ([`crate::kinematics::schedule::timing`], from the
 //! path and the first sample's joint values); each block then gets its motion (in parallel, as
@@ -39,11 +40,19 @@
 //! has the whole-box and proven columns (empty cells at a sample without a certificate), and the
 //! figure's dotted whole-box curves are among the kept quantities.
 //!
-//! A trajectory of at most [`KEPT_SAMPLES`] samples is never streamed: it keeps every sample.
-//! Timed trajectories stream only without `dynamics:` (its torques and their turning values
-//! take every sample); those stay in memory, limited to
-//! [`MAX_IN_MEMORY_SAMPLES`].
+//! A timed trajectory with `dynamics:` gets the torques and their errors of each block's samples
+//! ([`dynamic::add_torques`], in parallel, one dynamics workspace per thread; [`Sample::torques`]),
+//! and their turning values (eq. 41) are a running reduction ([`RunningTorqueTurning`], first on a
+//! tie, the samples they name kept); its `<name>_torques.csv` is streamed beside its CSV (by the
+//! sink), the torque figure's curves (each joint's torque and, with parameter errors, its band
+//! `tau +/- worst case` and `tau + dtau`) are among the quantities whose per-bucket extremes are
+//! kept, and its [`TrajectoryTorques`] hold the kept samples' torques and the turning values of
+//! every sample ([`dynamic::kept_torques`]).
+//!
+//! Every trajectory of more than [`KEPT_SAMPLES`] samples streams, whatever it asks for; a
+//! shorter one is analysed in memory and keeps every sample.
 
+use crate::analysis::dynamic::{self, RunningTorqueTurning, TrajectoryTorques};
 use crate::analysis::motion::{self, RunningPeaks};
 use crate::analysis::path_stats::PathStats;
 use crate::analysis::result::{Sample, TrajectoryAnalysis};
@@ -64,10 +73,6 @@ pub const KEPT_SAMPLES: usize = 1_000;
 /// The stretches of a streamed trajectory in each of which the samples holding the minimum and
 /// the maximum of every plotted quantity are kept.
 pub const FIGURE_BUCKETS: usize = 250;
-
-/// The most samples of a trajectory that is not streamed (timed with dynamics): those keep every
-/// sample in memory.
-pub const MAX_IN_MEMORY_SAMPLES: usize = 100_000;
 
 /// Samples computed at once (rounded up to whole figure buckets; also the blocks in which every
 /// branch of an `all_branches` trajectory is followed).
@@ -99,31 +104,19 @@ impl SampleSink for Discard {
     }
 }
 
-/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples, and if timed without
-/// dynamics.
-pub fn streams(t: &TrajectorySpec, settings: &Settings) -> bool {
-    t.samples > KEPT_SAMPLES && streamable(t, settings)
-}
-
-/// Whether trajectory `t` can be streamed (see [`streams`]); when it cannot, the reason (these
-/// stay in memory: the torques of `dynamics:` of a timed trajectory take every sample at once;
-/// one with `geometric_errors:` streams, timed or not, so do `all_branches` and certification).
-pub fn not_streamable(t: &TrajectorySpec, settings: &Settings) -> Option<&'static str> {
-    if t.timing.is_some() && settings.dynamics.is_some() {
-        Some("a timed trajectory with dynamics")
-    } else {
-        None
-    }
-}
-
-fn streamable(t: &TrajectorySpec, settings: &Settings) -> bool {
-    not_streamable(t, settings).is_none()
+/// Whether trajectory `t` is streamed: more than [`KEPT_SAMPLES`] samples (a shorter one keeps
+/// every sample).
+pub fn streams(t: &TrajectorySpec) -> bool {
+    t.samples > KEPT_SAMPLES
 }
 
 /// Analyses trajectory `t` block by block, handing every sample to `sink` in path order, and
 /// keeps the samples listed in the [module docs](self). The kept samples, the warnings, the
 /// largest step, the conditioning, the timing summary and the turning values equal those of
-/// [`crate::analysis::trajectory::analyse_trajectory`] on the same trajectory.
+/// [`crate::analysis::trajectory::analyse_trajectory`] on the same trajectory. With `dynamics:`,
+/// a timed trajectory's samples reach the sink with their torques ([`Sample::torques`]), and its
+/// torques are returned too: at the kept samples, with the turning values of every sample (those
+/// of [`dynamic::analyse`] on the trajectory held in memory, restricted to the kept samples).
 ///
 /// # Errors
 /// As [`crate::analysis::trajectory::analyse_trajectory`], and the sink's errors.
@@ -132,7 +125,7 @@ pub fn analyse_streamed(
     t: &TrajectorySpec,
     settings: &Settings,
     sink: &mut dyn SampleSink,
-) -> Result<TrajectoryAnalysis> {
+) -> Result<(TrajectoryAnalysis, Option<TrajectoryTorques>)> {
     let what = format!("trajectory '{}'", t.name);
     let err = |e: Error| Error::InvalidInput(format!("{what}: {e}"));
     let total = t.samples;
@@ -142,6 +135,8 @@ pub fn analyse_streamed(
     let mut peaks = RunningPeaks::default();
     let mut turning = RunningTurning::default();
     let mut rates = RunningRates::default();
+    let dynamics = settings.dynamics.as_ref().filter(|_| t.timing.is_some());
+    let mut torque_turning = dynamics.map(|_| RunningTorqueTurning::new(chain));
     let mut prev_p: Option<Vector3<f64>> = None;
     let mut s_acc = 0.0;
     // The IK of block b + 1 (sequential: each sample is warm-started from the one before) runs
@@ -202,12 +197,21 @@ pub fn analyse_streamed(
                     turning.add(&samples);
                     rates.add(&samples);
                 }
+                if let (Some(d), Some(running)) = (dynamics, torque_turning.as_mut()) {
+                    dynamic::add_torques(chain, d, &mut samples).map_err(err)?;
+                    running.add(&samples);
+                }
                 stats.add(chain, t.kind, &samples);
                 sink.samples(&samples)?;
                 let mut named = stats.named_samples();
                 named.extend(peaks.candidates());
                 named.extend(turning.candidates());
                 named.extend(rates.candidates());
+                named.extend(
+                    torque_turning
+                        .iter()
+                        .flat_map(RunningTorqueTurning::candidates),
+                );
                 keeper.add(start, samples, &named);
                 Ok(())
             },
@@ -224,8 +228,10 @@ pub fn analyse_streamed(
         }
         _ => Vec::new(),
     };
-    let samples = keeper.kept;
-    Ok(TrajectoryAnalysis {
+    let mut samples = keeper.kept;
+    let torques = torque_turning
+        .and_then(|running| dynamic::kept_torques(&t.name, &mut samples, running.turning()));
+    let analysis = TrajectoryAnalysis {
         name: t.name.clone(),
         kind: t.kind.name(),
         samples_total: total,
@@ -240,7 +246,8 @@ pub fn analyse_streamed(
         turning: turning.turning(),
         rate_minima: rates.minima(),
         conditioning: stats.conditioning,
-    })
+    };
+    Ok((analysis, torques))
 }
 
 /// A block's waypoints, tool points and joint values.
@@ -343,7 +350,8 @@ impl Keeper {
 /// components and magnitudes of the tool's velocity, angular velocity, acceleration and angular
 /// acceleration; with geometric errors the pose-error figure's bounds and components, and when
 /// timed too the motion-error figure's components of the velocity and acceleration errors
-/// (signed, worst case, RSS); `None` where undefined.
+/// (signed, worst case, RSS); with certification the whole-box curves; with `dynamics:` the torque
+/// figure's curves; `None` where undefined.
 fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
     let q = s.q.iter().map(|&v| Some(v));
     let tol = s.tolerances.iter().flat_map(|t| {
@@ -420,12 +428,30 @@ fn quantities(s: &Sample) -> impl Iterator<Item = Option<f64>> + '_ {
         };
         values
     });
+    // The torque figure's curves: per joint the nominal torque and, with parameter errors, the
+    // band `tau +/- worst case` and `tau + dtau`.
+    let torques = s.torques.iter().flat_map(|st| {
+        (0..st.tau.len()).flat_map(move |i| {
+            let tau = st.tau[i];
+            let band = st.errors.as_ref().map(|e| {
+                [
+                    tau + e.worst_case[i],
+                    tau - e.worst_case[i],
+                    tau + e.linear[i],
+                ]
+            });
+            std::iter::once(tau)
+                .chain(band.into_iter().flatten())
+                .map(Some)
+        })
+    });
     q.chain(tol)
         .chain(cond)
         .chain(motion)
         .chain(geometric)
         .chain(motion_errors)
         .chain(certified)
+        .chain(torques)
 }
 
 /// Within `chunk`, the indices of the first minimum and the last maximum of every quantity.

@@ -203,7 +203,7 @@ pub struct Written {
     pub analysis: Analysis,
     /// The files built in memory, as [`super::output_files`] returns them (without the CSV files
     /// of streamed trajectories, per sample: its own, `_geometric.csv`, `_motion_errors.csv`,
-    /// `_rates.csv`).
+    /// `_rates.csv`, `_torques.csv`).
     pub files: Vec<(String, Vec<u8>)>,
     /// Every path written, the streamed CSV files last.
     pub paths: Vec<PathBuf>,
@@ -211,9 +211,9 @@ pub struct Written {
 
 /// Runs the analysis of `chain` with `settings` ([`analysis::run_streamed`]) and writes every
 /// output file into `dir`: the CSV of each streamed trajectory
-/// ([`crate::analysis::stream::streams`]), and with geometric errors its `_geometric.csv` (and
-/// when timed its `_motion_errors.csv` and `_rates.csv`), row block by row block while it is
-/// computed, so memory
+/// ([`crate::analysis::stream::streams`]), with geometric errors its `_geometric.csv` (and when
+/// timed its `_motion_errors.csv` and `_rates.csv`) and if timed with dynamics its
+/// `_torques.csv`, row block by row block while it is computed, so memory
 /// does not grow with its samples, and the other files ([`super::output_files`]) afterwards; all
 /// of them are renamed into place together ([`write_atomically_with`]), and an error (also in the
 /// middle of a stream) leaves none of the new files, not even a temporary one.
@@ -265,6 +265,15 @@ pub fn write_analysis(
                 }
             }
         }
+        if let Some(d) = settings.dynamics.as_ref().filter(|_| t.timing.is_some()) {
+            files.push((
+                format!("{}_torques.csv", t.name),
+                Box::new(super::torques::TorqueRows {
+                    names: head.chain.joints.clone(),
+                    with_errors: d.errors.is_some(),
+                }),
+            ));
+        }
         let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
         remove_stale_temporaries(dir, &names);
         let sinks = files
@@ -296,10 +305,10 @@ pub fn write_analysis(
             .map_err(|_| Error::InvalidInput("CSV: a writer panicked".into()))?,
     );
     // In the settings' order, whatever order the trajectories finished in, each trajectory's
-    // own CSV before its geometric ones.
+    // own CSV before its geometric ones and its torques.
     let order = |s: &Staged| {
         settings.trajectories.iter().enumerate().find_map(|(i, t)| {
-            ["", "_geometric", "_motion_errors", "_rates"]
+            ["", "_geometric", "_motion_errors", "_rates", "_torques"]
                 .iter()
                 .position(|kind| s.path == dir.join(format!("{}{kind}.csv", t.name)))
                 .map(|k| (i, k))

@@ -39,7 +39,7 @@ pub fn stream_and_hold_keeping(
 ) -> StreamedAndHeld {
     let (chain, settings) = cfg.resolve().unwrap();
     let spec = &settings.trajectories[0];
-    assert!(analysis::stream::streams(spec, &settings));
+    assert!(analysis::stream::streams(spec));
     let dir = tempfile::tempdir().unwrap();
     let written = report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()).unwrap();
     let streamed = &written.analysis.trajectories[0];
