@@ -243,13 +243,10 @@ pub fn output_files(
     config_name: &str,
     config_text: &str,
 ) -> Result<Vec<(String, Vec<u8>)>> {
-    // The summary and the trajectories' figures at once (the largest pieces).
-    let (summary, figures) = rayon::join(
-        || summary_json(a, config_name, config_text),
-        || crate::report::plot::all_figures(a),
-    );
-    let (summary, figures) = (summary?, figures?);
-    let mut files = vec![("summary.json".to_string(), summary)];
+    let mut files = vec![(
+        "summary.json".to_string(),
+        summary_json(a, config_name, config_text)?,
+    )];
     for p in &a.points {
         files.push((format!("{}_corners.csv", p.name), corners_csv(a, p)?));
     }
@@ -283,6 +280,7 @@ pub fn output_files(
             ));
         }
     }
+    let figures = crate::report::plot::all_figures(a)?;
     for f in &figures {
         for (kind, r) in [("joints", &f.joints), ("tolerances", &f.tolerances)] {
             files.push((format!("{}_{kind}.png", f.name), r.png.clone()));

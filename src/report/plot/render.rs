@@ -34,9 +34,29 @@ impl Figure {
             )));
         }
         ensure_fonts();
-        // The SVG and the PNG drawn at once (independent backends).
-        let (svg, png) = rayon::join(|| self.svg(), || self.png());
-        let (svg, png) = (svg?, png?);
+        let err = |e: String| Error::InvalidInput(format!("figure '{}': {e}", self.title));
+        let mut svg = String::new();
+        {
+            let root =
+                SVGBackend::with_string(&mut svg, (self.width, self.height)).into_drawing_area();
+            draw(&root, self, Px::SVG).map_err(|e| err(e.to_string()))?;
+            root.present().map_err(|e| err(e.to_string()))?;
+        }
+        // The layout used DejaVu Sans metrics: ask SVG viewers for it, or the similar Verdana.
+        let svg = svg.replace(
+            "font-family=\"sans-serif\"",
+            "font-family=\"DejaVu Sans, Verdana, sans-serif\"",
+        );
+        let k = SUPERSAMPLE;
+        let (bw, bh) = (self.width * k, self.height * k);
+        let mut big = vec![0u8; bw as usize * bh as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut big, (bw, bh)).into_drawing_area();
+            draw(&root, self, Px::BITMAP).map_err(|e| err(e.to_string()))?;
+            root.present().map_err(|e| err(e.to_string()))?;
+        }
+        let rgb = downsample(&big, self.width as usize, self.height as usize, k as usize);
+        let png = encode_png(&rgb, self.width, self.height).map_err(|e| err(e.to_string()))?;
         Ok(Rendered {
             title: self.title.clone(),
             width: self.width,
@@ -44,40 +64,6 @@ impl Figure {
             png,
             svg,
         })
-    }
-
-    fn error(&self, e: impl std::fmt::Display) -> Error {
-        Error::InvalidInput(format!("figure '{}': {e}", self.title))
-    }
-
-    /// The figure as SVG text.
-    fn svg(&self) -> Result<String> {
-        let mut svg = String::new();
-        {
-            let root =
-                SVGBackend::with_string(&mut svg, (self.width, self.height)).into_drawing_area();
-            draw(&root, self, Px::SVG).map_err(|e| self.error(e))?;
-            root.present().map_err(|e| self.error(e))?;
-        }
-        // The layout used DejaVu Sans metrics: ask SVG viewers for it, or the similar Verdana.
-        Ok(svg.replace(
-            "font-family=\"sans-serif\"",
-            "font-family=\"DejaVu Sans, Verdana, sans-serif\"",
-        ))
-    }
-
-    /// The figure as PNG: drawn at [`SUPERSAMPLE`] times its size, averaged down.
-    fn png(&self) -> Result<Vec<u8>> {
-        let k = SUPERSAMPLE;
-        let (bw, bh) = (self.width * k, self.height * k);
-        let mut big = vec![0u8; bw as usize * bh as usize * 3];
-        {
-            let root = BitMapBackend::with_buffer(&mut big, (bw, bh)).into_drawing_area();
-            draw(&root, self, Px::BITMAP).map_err(|e| self.error(e))?;
-            root.present().map_err(|e| self.error(e))?;
-        }
-        let rgb = downsample(&big, self.width as usize, self.height as usize, k as usize);
-        encode_png(&rgb, self.width, self.height).map_err(|e| self.error(e))
     }
 }
 

@@ -476,21 +476,13 @@ pub fn tolerances_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Figure {
 /// # Errors
 /// If drawing fails.
 pub fn trajectory_figures(a: &Analysis, t: &TrajectoryAnalysis) -> Result<TrajectoryFigures> {
-    // The three figures rendered at once.
-    let (joints, (tolerances, motion)) = rayon::join(
-        || joints_figure(a, t).render(),
-        || {
-            rayon::join(
-                || tolerances_figure(a, t).render(),
-                || super::motion::motion_figure(a, t).map(|f| f.render()),
-            )
-        },
-    );
     Ok(TrajectoryFigures {
         name: t.name.clone(),
-        joints: joints?,
-        tolerances: tolerances?,
-        motion: motion.transpose()?,
+        joints: joints_figure(a, t).render()?,
+        tolerances: tolerances_figure(a, t).render()?,
+        motion: super::motion::motion_figure(a, t)
+            .map(|f| f.render())
+            .transpose()?,
     })
 }
 
