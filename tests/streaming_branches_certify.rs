@@ -50,7 +50,7 @@ struct Both {
 fn both(cfg: &LoadedConfig, samples: usize) -> Both {
     // Certified samples keep many more samples (each whole-box curve's extremes too).
     let held = common::stream::stream_and_hold_keeping(cfg, samples, samples);
-    let in_memory = report::output_files(&whole(&held), "x", &cfg.text).unwrap();
+    let in_memory = report::output_files(&held.whole(), "x", &cfg.text).unwrap();
     let csv = std::fs::read(held.dir.path().join("AB.csv")).unwrap();
     assert!(
         csv == in_memory.iter().find(|(n, _)| n == "AB.csv").unwrap().1,
@@ -60,14 +60,6 @@ fn both(cfg: &LoadedConfig, samples: usize) -> Both {
         held,
         csv,
         in_memory,
-    }
-}
-
-/// The analysis with the trajectory held in memory.
-fn whole(held: &common::stream::StreamedAndHeld) -> analysis::Analysis {
-    analysis::Analysis {
-        trajectories: vec![held.full.clone()],
-        ..analysis::Analysis::head(&held.chain, &held.settings)
     }
 }
 
@@ -190,7 +182,7 @@ fn a_certified_trajectory_streams_as_it_runs_in_memory() {
     assert!(!whole_box(&text).is_empty());
     assert_eq!(
         whole_box(&text),
-        whole_box(&report::summary(&whole(&b.held), "x"))
+        whole_box(&report::summary(&b.held.whole(), "x"))
     );
     assert!(b.in_memory.iter().any(|(n, _)| n == "AB_tolerances.svg"));
 }

@@ -17,23 +17,6 @@ use chainacc::config::{LoadedConfig, Source};
 use chainacc::report;
 use serde_json::Value;
 
-/// The `dynamics:` section of the bundled R-R-R config (masses, centres of mass, two lengths and
-/// an encoder offset in error).
-fn rrr_dynamics_section() -> String {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/rrr.yaml")).unwrap();
-    let start = text.find("\ndynamics:").expect("section") + 1;
-    let mut section = String::new();
-    for (k, line) in text[start..].lines().enumerate() {
-        if k > 0 && line.starts_with(|c: char| c.is_ascii_alphabetic()) {
-            break;
-        }
-        section.push_str(line);
-        section.push('\n');
-    }
-    section
-}
-
 /// The R-R-R along `path` (its YAML, timing included) with `dynamics` (a section).
 fn rrr_along(path: &str, samples: usize, dynamics: &str) -> LoadedConfig {
     let yaml = format!(
@@ -54,7 +37,10 @@ const LINE: &str = "line: { from: [-0.5, 1.5, 1.5], to: [0.0, 1.5, 1.5] }\n    \
 
 #[test]
 fn a_timed_rrr_line_with_dynamics_streams_as_it_runs_in_memory() {
-    streamed_equals_in_memory(&rrr_along(LINE, 30_000, &rrr_dynamics_section()), 30_000);
+    streamed_equals_in_memory(
+        &rrr_along(LINE, 30_000, &common::fixtures::rrr_section("dynamics")),
+        30_000,
+    );
 }
 
 /// Joint 1 swept to and fro while joints 2 and 3 rise and fall, each leg quintic: the torques
@@ -65,7 +51,10 @@ fn a_timed_joint_path_to_and_fro_keeps_every_stretchs_torque_extremes() {
     let path = "joint_path: [[-2.0, 0.4, -1.6], [2.0, 1.2, -0.6], [-2.0, 0.3, -1.8], \
                 [2.0, 1.0, -0.8]]\n    \
                 timing: { joint_speed: 60 deg/s, joint_acceleration: 120 deg/s^2, profile: quintic }";
-    streamed_equals_in_memory(&rrr_along(path, 24_000, &rrr_dynamics_section()), 24_000);
+    streamed_equals_in_memory(
+        &rrr_along(path, 24_000, &common::fixtures::rrr_section("dynamics")),
+        24_000,
+    );
 }
 
 /// Without parameter errors: the nominal torques only (their columns, turning values, curve).
@@ -114,9 +103,8 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
     let d = settings.dynamics.as_ref().unwrap();
     let dynamics = dynamic::analyse(chain, d, &[], std::slice::from_ref(full), vec![None]).unwrap();
     let whole = analysis::Analysis {
-        trajectories: vec![full.clone()],
         dynamics: Some(dynamics),
-        ..analysis::Analysis::head(chain, settings)
+        ..both.whole()
     };
     let in_memory = report::output_files(&whole, "x", &cfg.text).unwrap();
     assert!(

@@ -31,7 +31,7 @@ fn rrr_along(path: &str, samples: usize) -> LoadedConfig {
          {}\
          trajectories:\n  - name: AB\n    {path}\n    samples: {samples}\n",
         env!("CARGO_MANIFEST_DIR"),
-        common::fixtures::rrr_geometric_section(),
+        common::fixtures::rrr_section("geometric_errors"),
     );
     LoadedConfig::parse(yaml, Source::File("streaming_geometric.yaml".into())).expect("config")
 }
@@ -55,13 +55,7 @@ fn a_joint_path_sweeping_joint_1_to_and_fro_keeps_every_stretchs_error_extremes(
 /// it in memory, and compares the two.
 fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
     let both = common::stream::stream_and_hold(cfg, samples);
-    let (chain, settings, dir, w, full) = (
-        &both.chain,
-        &both.settings,
-        &both.dir,
-        &both.written,
-        &both.full,
-    );
+    let (dir, w, full) = (&both.dir, &both.written, &both.full);
     let streamed = both.streamed();
     let csv = std::fs::read(dir.path().join("AB.csv")).unwrap();
     let geometric_csv = std::fs::read(dir.path().join("AB_geometric.csv")).unwrap();
@@ -73,10 +67,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
     );
 
     // The same trajectory, every sample in memory, and its output files.
-    let whole = analysis::Analysis {
-        trajectories: vec![full.clone()],
-        ..analysis::Analysis::head(chain, settings)
-    };
+    let whole = both.whole();
     let in_memory = report::output_files(&whole, "x", &cfg.text).unwrap();
     assert!(
         csv == file(&in_memory, "AB.csv"),
@@ -120,7 +111,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
 
     // Independently: each turning value is the first largest (smallest) value of its column of
     // the streamed geometric CSV (written with `{:e}`: the value itself).
-    let (header, rows) = common::stream::table(&geometric_csv);
+    let (header, rows) = table(&geometric_csv);
     assert_eq!(rows.len(), samples);
     let column = |name: &str| header.iter().position(|h| h == name).expect(name);
     let columns = [

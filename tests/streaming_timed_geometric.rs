@@ -27,7 +27,7 @@ fn rrr(path: &str, timing: &str, extra: &str, samples: usize) -> LoadedConfig {
          {}{extra}\
          trajectories:\n  - name: AB\n    {path}\n    samples: {samples}\n    timing: {timing}\n",
         env!("CARGO_MANIFEST_DIR"),
-        common::fixtures::rrr_geometric_section(),
+        common::fixtures::rrr_section("geometric_errors"),
     );
     LoadedConfig::parse(yaml, Source::File("streaming_timed_geometric.yaml".into()))
         .expect("config")
@@ -63,18 +63,9 @@ fn a_timed_joint_path_with_failing_rate_rules_streams_as_it_runs_in_memory() {
 /// it in memory, and compares the two; `failing`: some samples of some rule fail.
 fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize, failing: bool) {
     let both = common::stream::stream_and_hold(cfg, samples);
-    let (chain, settings, dir, w, full) = (
-        &both.chain,
-        &both.settings,
-        &both.dir,
-        &both.written,
-        &both.full,
-    );
+    let (chain, dir, w, full) = (&both.chain, &both.dir, &both.written, &both.full);
     let streamed = both.streamed();
-    let whole = analysis::Analysis {
-        trajectories: vec![full.clone()],
-        ..analysis::Analysis::head(chain, settings)
-    };
+    let whole = both.whole();
     let in_memory = report::output_files(&whole, "x", &cfg.text).unwrap();
 
     // Every per-sample CSV: streamed (not among the files built in memory), byte for byte the

@@ -15,7 +15,7 @@
 //! torques, and their errors.
 
 use crate::analysis::result::{PointAnalysis, Sample, TrajectoryAnalysis};
-use crate::analysis::turning::{Extreme, Turning, turning};
+use crate::analysis::turning::{Extreme, Turning, extreme_samples, track, turning};
 use crate::dynamics::allowed_inertial::{AllowedInertialReport, allowed_inertial_at};
 use crate::dynamics::error_set::{ErrorSet, joint_acceleration_error, torque_errors};
 use crate::dynamics::inertial_errors::TorqueErrors;
@@ -262,29 +262,14 @@ impl RunningTorqueTurning {
                     u: s.u,
                     t: Some(m.t),
                 };
-                match slot {
-                    None => *slot = Some((here, here)),
-                    Some((hi, lo)) => {
-                        // Strictly larger (smaller): the first sample stays on a tie.
-                        if value > hi.value {
-                            *hi = here;
-                        }
-                        if value < lo.value {
-                            *lo = here;
-                        }
-                    }
-                }
+                track(slot, here);
             }
         }
     }
 
     /// The samples holding an extreme so far (to be kept).
     pub fn candidates(&self) -> Vec<usize> {
-        self.extremes
-            .iter()
-            .flatten()
-            .flat_map(|(hi, lo)| [hi.sample, lo.sample])
-            .collect()
+        extreme_samples(&self.extremes)
     }
 
     /// The turning values, in the order of [`turning_values`].

@@ -13,7 +13,7 @@
 
 use crate::analysis::result::Sample;
 use crate::analysis::trajectory_errors::{JointMinimum, QUANTITIES, RateMinimum, quantity};
-use crate::analysis::turning::{Extreme, Turning};
+use crate::analysis::turning::{Extreme, Turning, extreme_samples, track};
 use crate::errors::rate_inverse::Level;
 use crate::tolerance::Method;
 
@@ -53,29 +53,14 @@ impl RunningTurning {
                     u: s.u,
                     t,
                 };
-                match slot {
-                    None => *slot = Some((here, here)),
-                    Some((hi, lo)) => {
-                        // Strictly larger (smaller): the first sample stays on a tie.
-                        if value > hi.value {
-                            *hi = here;
-                        }
-                        if value < lo.value {
-                            *lo = here;
-                        }
-                    }
-                }
+                track(slot, here);
             }
         }
     }
 
     /// The samples holding an extreme so far (to be kept).
     pub fn candidates(&self) -> Vec<usize> {
-        self.extremes
-            .iter()
-            .flatten()
-            .flat_map(|(hi, lo)| [hi.sample, lo.sample])
-            .collect()
+        extreme_samples(&self.extremes)
     }
 
     /// The turning values of every quantity with a finite value, in the order of [`QUANTITIES`].

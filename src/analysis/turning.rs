@@ -22,6 +22,32 @@ pub struct Extreme {
     pub t: Option<f64>,
 }
 
+/// Takes `here` into the largest and smallest values so far of a quantity (`slot`, `(max, min)`)
+/// along a path walked in order: a strictly larger (smaller) value replaces the largest
+/// (smallest), so the first sample stays on a tie (as [`turning`] decides).
+pub(crate) fn track(slot: &mut Option<(Extreme, Extreme)>, here: Extreme) {
+    match slot {
+        None => *slot = Some((here, here)),
+        Some((hi, lo)) => {
+            if here.value > hi.value {
+                *hi = here;
+            }
+            if here.value < lo.value {
+                *lo = here;
+            }
+        }
+    }
+}
+
+/// The samples holding the extremes so far of `slots` (see [`track`]): the samples to keep.
+pub(crate) fn extreme_samples(slots: &[Option<(Extreme, Extreme)>]) -> Vec<usize> {
+    slots
+        .iter()
+        .flatten()
+        .flat_map(|(hi, lo)| [hi.sample, lo.sample])
+        .collect()
+}
+
 /// The turning values of one named quantity: its maximum and its minimum along the path.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Turning {

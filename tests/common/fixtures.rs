@@ -32,11 +32,11 @@ pub fn name_of(p: &Path) -> String {
     p.strip_prefix(root()).unwrap_or(p).display().to_string()
 }
 
-/// The `geometric_errors:` section of the bundled R-R-R config (`configs/rrr.yaml`), its YAML
-/// text: its first line, then up to the next top-level key.
-pub fn rrr_geometric_section() -> String {
+/// The section `key:` of the bundled R-R-R config (`configs/rrr.yaml`), its YAML text: its first
+/// line, then up to the next top-level key (e.g. `geometric_errors`, `dynamics`).
+pub fn rrr_section(key: &str) -> String {
     let text = std::fs::read_to_string(repo("configs/rrr.yaml")).unwrap();
-    let start = text.find("\ngeometric_errors:").expect("section") + 1;
+    let start = text.find(&format!("\n{key}:")).expect(key) + 1;
     let mut section = String::new();
     for (k, line) in text[start..].lines().enumerate() {
         if k > 0 && line.starts_with(|c: char| c.is_ascii_alphabetic()) {

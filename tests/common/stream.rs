@@ -23,6 +23,15 @@ impl StreamedAndHeld {
     pub fn streamed(&self) -> &TrajectoryAnalysis {
         &self.written.analysis.trajectories[0]
     }
+
+    /// The analysis with the trajectory held in memory (every sample), as the short path builds
+    /// it (for its output files).
+    pub fn whole(&self) -> analysis::Analysis {
+        analysis::Analysis {
+            trajectories: vec![self.full.clone()],
+            ..analysis::Analysis::head(&self.chain, &self.settings)
+        }
+    }
 }
 
 /// Analyses the one trajectory of `cfg` (of `samples` samples) both ways; checks that it streams,
