@@ -149,15 +149,8 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
                 .replace(".dtau_worst", "_dtau_worst")
                 .replace('.', "_"),
         );
-        let (mut hi, mut lo) = (0, 0);
-        for k in 1..rows.len() {
-            if rows[k][c] > rows[hi][c] {
-                hi = k;
-            }
-            if rows[k][c] < rows[lo][c] {
-                lo = k;
-            }
-        }
+        let values: Vec<f64> = rows.iter().map(|r| r[c]).collect();
+        let (hi, lo) = common::stream::first_extremes(&values);
         for (e, k) in [(r.max, hi), (r.min, lo)] {
             assert_eq!((e.sample, e.value), (k, rows[k][c]), "{}", r.name);
             assert_eq!(rows[k][column("sample")], k as f64);

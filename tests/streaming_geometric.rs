@@ -127,16 +127,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
     for (name, col) in columns {
         let c = column(col);
         let v: Vec<f64> = rows.iter().map(|r| r[c].parse().unwrap()).collect();
-        let mut hi = 0;
-        let mut lo = 0;
-        for k in 1..v.len() {
-            if v[k] > v[hi] {
-                hi = k;
-            }
-            if v[k] < v[lo] {
-                lo = k;
-            }
-        }
+        let (hi, lo) = common::stream::first_extremes(&v);
         let r = streamed.turning.iter().find(|r| r.name == name).unwrap();
         assert_eq!((r.max.sample, r.max.value), (hi, v[hi]), "{name} max");
         assert_eq!((r.min.sample, r.min.value), (lo, v[lo]), "{name} min");

@@ -146,15 +146,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize, failing: bool) 
     ] {
         let c = column(&mh, col);
         let v: Vec<f64> = mrows.iter().map(|r| r[c].parse().unwrap()).collect();
-        let (mut hi, mut lo) = (0, 0);
-        for k in 1..v.len() {
-            if v[k] > v[hi] {
-                hi = k;
-            }
-            if v[k] < v[lo] {
-                lo = k;
-            }
-        }
+        let (hi, lo) = common::stream::first_extremes(&v);
         let r = streamed.turning.iter().find(|r| r.name == name).unwrap();
         assert_eq!((r.max.sample, r.max.value), (hi, v[hi]), "{name} max");
         assert_eq!((r.min.sample, r.min.value), (lo, v[lo]), "{name} min");

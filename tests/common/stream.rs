@@ -150,3 +150,18 @@ pub fn stretch_extremes_kept(
         }
     }
 }
+
+/// The samples of the first largest and the first smallest of `values` (the turning values'
+/// rule, found by a plain scan).
+pub fn first_extremes(values: &[f64]) -> (usize, usize) {
+    let (mut hi, mut lo) = (0, 0);
+    for k in 1..values.len() {
+        if values[k] > values[hi] {
+            hi = k;
+        }
+        if values[k] < values[lo] {
+            lo = k;
+        }
+    }
+    (hi, lo)
+}
