@@ -152,17 +152,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
     // Every column the pose-error figure plots (the bounds, worst case, 3 sigma and exact, and the
     // signed components) has its smallest and largest value at a kept row, over the whole path
     // and within each of the figure's stretches (FIGURE_BUCKETS equal ones).
-    let plotted: Vec<usize> = header
-        .iter()
-        .enumerate()
-        .filter(|(_, h)| {
-            h.starts_with("linear_d") && !h.contains("norm")
-                || ["worstcase_norm", "threesigma_norm", "exact_norm"]
-                    .iter()
-                    .any(|p| h.starts_with(p))
-        })
-        .map(|(c, _)| c)
-        .collect();
+    let plotted = common::stream::pose_error_columns(&header);
     assert_eq!(plotted.len(), 6 + 3 * 2, "{header:?}");
     common::stream::stretch_extremes_kept(&header, &rows, &plotted, &kept);
 }

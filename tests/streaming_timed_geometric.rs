@@ -212,17 +212,7 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize, failing: bool) 
     assert_eq!(plotted.len(), 36);
     common::stream::stretch_extremes_kept(&mh, &mrows, &plotted, &kept);
     let (gh, grows) = table(&streamed_csv[1]);
-    let pose: Vec<usize> = gh
-        .iter()
-        .enumerate()
-        .filter(|(_, h)| {
-            h.starts_with("linear_d") && !h.contains("norm")
-                || ["worstcase_norm", "threesigma_norm", "exact_norm"]
-                    .iter()
-                    .any(|p| h.starts_with(p))
-        })
-        .map(|(c, _)| c)
-        .collect();
+    let pose = common::stream::pose_error_columns(&gh);
     assert_eq!(pose.len(), 12);
     common::stream::stretch_extremes_kept(&gh, &grows, &pose, &kept);
 

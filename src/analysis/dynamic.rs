@@ -487,15 +487,7 @@ mod tests {
                 ..s.clone()
             })
             .collect();
-        // Forth with each sample twice, then back: every value at two or more samples.
-        let mut samples: Vec<Sample> = one
-            .iter()
-            .flat_map(|s| [s.clone(), s.clone()])
-            .chain(one.iter().rev().cloned())
-            .collect();
-        for (k, s) in samples.iter_mut().enumerate() {
-            s.index = k;
-        }
+        let samples = crate::analysis::running_errors::doubled_and_walked_back(&one);
         let all = TrajectoryTorques {
             name: "AB".into(),
             samples: (0..samples.len()).collect(),

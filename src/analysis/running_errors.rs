@@ -189,6 +189,21 @@ impl RunningRates {
     }
 }
 
+/// The path of `one` forth with each sample twice, then back, renumbered: every value at two or
+/// more samples (the ties the running reductions' tests need).
+#[cfg(test)]
+pub(crate) fn doubled_and_walked_back(one: &[Sample]) -> Vec<Sample> {
+    let mut samples: Vec<Sample> = one
+        .iter()
+        .flat_map(|s| [s.clone(), s.clone()])
+        .chain(one.iter().rev().cloned())
+        .collect();
+    for (k, s) in samples.iter_mut().enumerate() {
+        s.index = k;
+    }
+    samples
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -212,15 +227,7 @@ mod tests {
         let cfg = LoadedConfig::parse(yaml, Source::File("x.yaml".into())).unwrap();
         let a = cfg.analyze().unwrap();
         let one = &a.trajectories[0].samples;
-        // Forth with each sample twice, then back: every value at two or more samples.
-        let mut samples: Vec<Sample> = one
-            .iter()
-            .flat_map(|s| [s.clone(), s.clone()])
-            .chain(one.iter().rev().cloned())
-            .collect();
-        for (k, s) in samples.iter_mut().enumerate() {
-            s.index = k;
-        }
+        let samples = doubled_and_walked_back(one);
         let expected = turning_values(&samples);
         assert_eq!(expected.len(), 8);
         assert_eq!(
@@ -287,14 +294,7 @@ mod rate_tests {
             .map(|r| r.failed_samples.len())
             .sum();
         assert!(failed > 0 && failed < 2 * one.len(), "{failed}");
-        let mut samples: Vec<Sample> = one
-            .iter()
-            .flat_map(|s| [s.clone(), s.clone()])
-            .chain(one.iter().rev().cloned())
-            .collect();
-        for (k, s) in samples.iter_mut().enumerate() {
-            s.index = k;
-        }
+        let samples = doubled_and_walked_back(one);
         let mut whole = RunningRates::default();
         whole.add(&samples);
         let expected = whole.minima();

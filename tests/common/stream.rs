@@ -165,3 +165,19 @@ pub fn first_extremes(values: &[f64]) -> (usize, usize) {
     }
     (hi, lo)
 }
+
+/// The columns of a `_geometric.csv` header the pose-error figure plots: the signed first-order
+/// components `linear_d..` and the bounds (worst case, 3 sigma, exact).
+pub fn pose_error_columns(header: &[String]) -> Vec<usize> {
+    header
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| {
+            h.starts_with("linear_d") && !h.contains("norm")
+                || ["worstcase_norm", "threesigma_norm", "exact_norm"]
+                    .iter()
+                    .any(|p| h.starts_with(p))
+        })
+        .map(|(c, _)| c)
+        .collect()
+}
