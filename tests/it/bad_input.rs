@@ -8,39 +8,17 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use crate::common;
-use common::cli::{chainacc_bin, chainacc_within, names_in, output_ok};
+use common::cli::{chainacc_bin, chainacc_within, fails, names_in, output_ok};
 use common::fixtures::{repo, rrr_urdf};
 
 fn bad(name: &str) -> PathBuf {
     repo("tests/data/bad").join(name)
 }
 
-/// Every run on bad input is bounded: a hang fails the test.
+/// Every run on bad input is bounded: a hang fails the test (the bound is generous: the bundled
+/// analysis takes about 2 s alone, far longer on a loaded machine).
 fn chainacc() -> Command {
-    chainacc_within(Duration::from_secs(20))
-}
-
-/// Runs a command that must fail with chainacc's own one-line error; returns that line.
-fn fails(cmd: &mut Command) -> String {
-    let out = cmd.output().expect("chainacc runs");
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(!stderr.contains("panicked"), "panic:\n{stderr}");
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "exit status {:?}, stderr:\n{stderr}",
-        out.status
-    );
-    assert!(stdout.is_empty(), "stdout of a failed run:\n{stdout}");
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "stderr is not one line:\n{stderr}");
-    assert!(
-        lines[0].starts_with("chainacc: error: "),
-        "stderr: {}",
-        lines[0]
-    );
-    lines[0].to_string()
+    chainacc_within(Duration::from_secs(120))
 }
 
 /// Runs a command clap must reject (bad flags): non-zero exit, no panic.

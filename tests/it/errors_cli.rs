@@ -6,7 +6,7 @@ use assert_cmd::Command;
 use std::path::PathBuf;
 
 use crate::common;
-use common::cli::{chainacc, run_json, run_ok};
+use common::cli::{chainacc, fails, run_json, run_ok};
 use common::fixtures::path;
 
 const RRR: [&str; 5] = ["--tip", "link3", "--tool", "0.15,0.6,0.4", "--deg"];
@@ -25,17 +25,6 @@ fn errors_cmd(params: &PathBuf) -> Command {
         .args(["--joints", "15,37,-79", "--params"])
         .arg(params);
     c
-}
-
-/// Runs a command that must fail: exit status 1 and one line on stderr.
-fn fails(cmd: &mut Command) -> String {
-    let out = cmd.output().unwrap();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
-    assert!(stderr.starts_with("chainacc: error: "), "{stderr}");
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    assert!(!stderr.contains("panicked"));
-    stderr
 }
 
 #[test]

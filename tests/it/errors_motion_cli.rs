@@ -6,7 +6,7 @@ use assert_cmd::Command;
 use std::path::PathBuf;
 
 use crate::common;
-use common::cli::{chainacc, run_json};
+use common::cli::{chainacc, fails, run_json};
 use common::fixtures::path;
 
 fn params_file(dir: &tempfile::TempDir, text: &str) -> PathBuf {
@@ -23,15 +23,6 @@ fn errors_cmd(params: &PathBuf, extra: &[&str]) -> Command {
         .arg(params)
         .args(extra);
     c
-}
-
-fn fails(cmd: &mut Command) -> String {
-    let out = cmd.output().unwrap();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(1), "stderr: {stderr}");
-    assert!(stderr.starts_with("chainacc: error: "), "{stderr}");
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    stderr
 }
 
 #[test]

@@ -513,18 +513,17 @@ fn turning_values_are_marked_where_they_occur() {
     }
 }
 
-/// Renders report.html with headless Chromium when it is installed (it is not on CI): the page
-/// must load without network and paint something.
+/// Renders report.html with headless Chromium: the page must load without network and paint
+/// something. Ignored unless asked for, since CI has no Chromium (Debian's `chromium` package);
+/// asked for, it fails without it.
 #[test]
-fn report_renders_in_chromium_when_installed() {
-    let Some(chromium) = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+#[ignore = "needs headless Chromium: cargo test --release -- --ignored report_renders_in_chromium"]
+fn report_renders_in_chromium() {
+    let chromium = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
         .iter()
         .map(Path::new)
         .find(|p| p.is_file())
-    else {
-        eprintln!("skipped: no chromium");
-        return;
-    };
+        .expect("headless Chromium at /usr/bin/chromium (Debian's chromium package)");
     let dir = tempfile::tempdir().unwrap();
     let out = analyze(dir.path());
     let shot = dir.path().join("report.png");

@@ -433,9 +433,10 @@ fn random_chains_through_urdf_text() {
 }
 
 /// Replays the saved random chains' texts: `CHAINACC_FUZZ_REPLAY=file[,file...]`
-/// (`random-chain-*`), with every check of a URDF text on every seed robot. Does nothing
-/// without it.
+/// (`random-chain-*`), with every check of a URDF text on every seed robot. Ignored unless asked for
+/// (`--ignored`); it then fails without the variable.
 #[test]
+#[ignore = "replays saved inputs: CHAINACC_FUZZ_REPLAY=file,... cargo test --release -- --ignored replay_saved_inputs"]
 fn replay_saved_inputs() {
     replay(Kind::RandomChain, replay_urdf_text);
 }

@@ -386,9 +386,10 @@ fn mutated_configs() {
     });
 }
 
-/// Replays the saved configs: `CHAINACC_FUZZ_REPLAY=file[,file...]` (`config-*`). Does nothing
-/// without it.
+/// Replays the saved configs: `CHAINACC_FUZZ_REPLAY=file[,file...]` (`config-*`). Ignored unless asked for
+/// (`--ignored`); it then fails without the variable.
 #[test]
+#[ignore = "replays saved inputs: CHAINACC_FUZZ_REPLAY=file,... cargo test --release -- --ignored replay_saved_inputs"]
 fn replay_saved_inputs() {
     replay(Kind::Config, |_, text| {
         check_config_text(text, true, &Counters::default())

@@ -433,9 +433,10 @@ fn each_structured_edit_on_each_robot() {
 }
 
 /// Replays the saved mutated URDFs: `CHAINACC_FUZZ_REPLAY=file[,file...]` (`urdf-<robot>-*`
-/// against that robot, `structured-*` and `accepted-*` against every robot). Does nothing
-/// without it.
+/// against that robot, `structured-*` and `accepted-*` against every robot). Ignored unless asked for
+/// (`--ignored`); it then fails without the variable.
 #[test]
+#[ignore = "replays saved inputs: CHAINACC_FUZZ_REPLAY=file,... cargo test --release -- --ignored replay_saved_inputs"]
 fn replay_saved_inputs() {
     replay(Kind::Urdf, replay_urdf_text);
 }

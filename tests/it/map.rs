@@ -70,6 +70,13 @@ fn check_against_library(dir: &Path, allowed: &Allowed, method: Method, q_at: us
     }
 }
 
+/// Runs a command that must fail with one line `chainacc: error: ...` naming `needle` and status
+/// `code`.
+fn fails(cmd: &mut Command, code: i32, needle: &str) {
+    let e = common::cli::fails_with(cmd, code);
+    assert!(e.contains(needle), "'{needle}' missing from {e}");
+}
+
 #[test]
 fn a_joint_grid_equals_the_library_cell_by_cell() {
     let d = tempfile::tempdir().unwrap();
@@ -247,19 +254,6 @@ fn shards_merged_equal_the_whole_map_byte_for_byte() {
         3,
     );
     sharded_equals_whole(&["--sample", "101", "--allowed", "0.0075,0.0075,0.0125"], 5);
-}
-
-/// Runs a command that must fail with one line `chainacc: error: ...` and status `code`.
-fn fails(cmd: &mut Command, code: i32, needle: &str) {
-    let out = cmd.output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(code), "stderr: {stderr}");
-    assert_eq!(stderr.lines().count(), 1, "not one line: {stderr}");
-    assert!(
-        stderr.starts_with("chainacc: error: ") && stderr.contains(needle),
-        "stderr: {stderr}"
-    );
-    assert!(!stderr.contains("panicked"));
 }
 
 #[test]

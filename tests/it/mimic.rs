@@ -195,16 +195,13 @@ fn tolerances_are_per_coordinate() {
     assert!(!out.contains("djoint3"), "{out}");
 }
 
+/// `chainacc info tests/data/mimic/<name>`, which must fail with one line; returns that line.
 fn fails(name: &str) -> String {
-    let out = chainacc()
-        .arg("info")
-        .arg(repo(&format!("tests/data/mimic/{name}")))
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(err.lines().count(), 1, "{err}");
-    err
+    common::cli::fails(
+        chainacc()
+            .arg("info")
+            .arg(repo(&format!("tests/data/mimic/{name}"))),
+    )
 }
 
 #[test]

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- The R-R-R of robots/rrr.urdf with joint 1 limited to +/-0.1 rad: the paper's point P0 (joint 1 at
-     15.1 or -176.2 deg) has no inverse-kinematics solution inside the limits (tests/rough_edges.rs). -->
+     15.1 or -176.2 deg) has no inverse-kinematics solution inside the limits (tests/it/cli_first_use.rs). -->
 <robot name="rrr_tight">
   <link name="base_link"/>
   <link name="link1"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- An R-T arm: a revolute joint about z, then a prismatic joint along x (tests/rough_edges.rs:
+<!-- An R-T arm: a revolute joint about z, then a prismatic joint along x (tests/it/cli_first_use.rs:
      equal errors on a chain that mixes rad and m). -->
 <robot name="rt">
   <link name="base"/>

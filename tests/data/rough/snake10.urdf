@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- A 10-joint snake arm (axes alternating z, y, x), 0.1 m links: a chain long enough that its
-     corner tables have 2^10 = 1024 corners (tests/rough_edges.rs, long chains). -->
+     corner tables have 2^10 = 1024 corners (tests/it/cli_first_use.rs, long chains). -->
 <robot name="snake10">
   <link name="base"/>
   <link name="link1"/>

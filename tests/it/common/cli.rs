@@ -24,9 +24,7 @@ pub fn chainacc_within(limit: Duration) -> Command {
 
 /// Runs the command, asserts success and a clean stderr, and returns stdout.
 pub fn run_ok(cmd: &mut Command) -> String {
-    let out = cmd.assert().success().get_output().clone();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!stderr.contains("panicked"), "stderr: {stderr}");
+    let out = output_ok(cmd);
     String::from_utf8(out.stdout).expect("stdout is UTF-8")
 }
 
@@ -36,9 +34,10 @@ pub fn run_json(cmd: &mut Command) -> Value {
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("not JSON ({e}):\n{text}"))
 }
 
-/// Runs the command and asserts that it succeeded (the message shows its stderr).
+/// Runs the command and asserts that it succeeded without a panic (the message shows its
+/// stderr).
 pub fn output_ok(cmd: &mut Command) -> std::process::Output {
-    let out = cmd.output().expect("chainacc runs");
+    let out = output(cmd);
     assert!(
         out.status.success(),
         "{}",
@@ -47,14 +46,50 @@ pub fn output_ok(cmd: &mut Command) -> std::process::Output {
     out
 }
 
-/// Runs the command: whether it succeeded, its stdout and its stderr.
+/// Runs the command: whether it succeeded, its stdout and its stderr. A panic fails the test.
 pub fn run(cmd: &mut Command) -> (bool, String, String) {
-    let out = cmd.output().expect("runs");
+    let out = output(cmd);
     (
         out.status.success(),
         String::from_utf8(out.stdout).unwrap(),
         String::from_utf8(out.stderr).unwrap(),
     )
+}
+
+/// Runs the command and returns its output; a panic (on stderr) fails the test. Every runner
+/// here goes through this one.
+pub fn output(cmd: &mut Command) -> std::process::Output {
+    let out = cmd.output().expect("chainacc runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "panic:\n{stderr}");
+    out
+}
+
+/// Runs a command that must fail with chainacc's own error and exit status `code`: one line
+/// `chainacc: error: ...` on stderr, nothing on stdout, no panic. Returns that line.
+pub fn fails_with(cmd: &mut Command, code: i32) -> String {
+    let out = output(cmd);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "exit status {:?}, stderr:\n{stderr}",
+        out.status
+    );
+    assert!(stdout.is_empty(), "stdout of a failed run:\n{stdout}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "stderr is not one line:\n{stderr}");
+    assert!(
+        lines[0].starts_with("chainacc: error: "),
+        "stderr: {stderr}"
+    );
+    lines[0].to_string()
+}
+
+/// [`fails_with`] exit status 1 (chainacc's own errors; 2 is clap's).
+pub fn fails(cmd: &mut Command) -> String {
+    fails_with(cmd, 1)
 }
 
 /// A joint list for `--joints`/`--seed` that round-trips the f64 values exactly.

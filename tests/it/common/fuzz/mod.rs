@@ -16,7 +16,8 @@
 //! * `CHAINACC_FUZZ_CASES=N` multiplies every case count by `N` (default 1, the CI setting: about
 //!   15-20 s for the three files in `cargo test --release` on 2 cores). `PROPTEST_RNG_SEED` fixes
 //!   the seed.
-//! * `CHAINACC_FUZZ_REPLAY=file,...` replays saved inputs (test `replay_saved_inputs` of each
+//! * `CHAINACC_FUZZ_REPLAY=file,... cargo test --release -- --ignored replay_saved_inputs` replays
+//!   saved inputs (the ignored test `replay_saved_inputs` of each
 //!   file, for the inputs of its kind: see [`Kind`]).
 //! * `CHAINACC_FUZZ_VERBOSE=1` lists (and saves) the texts chainacc loads but the strict reader
 //!   refuses (a `<!DOCTYPE>` or an undeclared namespace prefix, which chainacc's roxmltree pass
@@ -194,9 +195,11 @@ pub fn fixed_u() -> Vec<f64> {
 /// `kind` with `check(file name, text)`; those of another kind are left to their own test file.
 /// Does nothing without the variable.
 pub fn replay(kind: Kind, check: impl Fn(&str, &str) -> Result<(), String>) {
-    let Ok(list) = std::env::var("CHAINACC_FUZZ_REPLAY") else {
-        return;
-    };
+    let list = std::env::var("CHAINACC_FUZZ_REPLAY").unwrap_or_default();
+    assert!(
+        !list.is_empty(),
+        "set CHAINACC_FUZZ_REPLAY=file[,file...] to the saved inputs to replay"
+    );
     for file in list.split(',').filter(|f| !f.is_empty()) {
         let name = Path::new(file)
             .file_name()

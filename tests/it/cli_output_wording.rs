@@ -1,7 +1,7 @@
-//! The rough edges of issue 9, items 10 to 13, through the real binary: branches in `tolerance`,
-//! the smaller items of 11 (a URDF given to analyze, mixed units, allowed errors beyond reach, the
-//! mixed-joint error, `analyze --help`, families of solutions, the README), certified values above
-//! first order, and the numerics of the conditioning. Items 5 to 9 are in `tests/rough_edges.rs`.
+//! The wording of the output, through the real binary: branches in `tolerance`, a URDF given to
+//! analyze, units on some values only, allowed errors beyond reach, the mixed-joint error,
+//! `analyze --help`, families of solutions, the documented numbers, certified values above first
+//! order, and the numerics of the conditioning. Flags, IK and init are in `cli_first_use.rs`.
 
 use crate::common;
 use common::cli::{chainacc, run, run_json, run_ok};
@@ -24,22 +24,21 @@ fn tolerance_p0(more: &[&str]) -> String {
     run_ok(chainacc().args(args).args(more))
 }
 
-/// Runs and asserts a failure whose one-line error contains every one of `words`.
+/// Runs and asserts a failure (chainacc's own, status 1) whose one-line error contains every one
+/// of `words`.
 fn error_of(args: &[&str], words: &[&str]) -> String {
-    let (ok, _, err) = run(chainacc().args(args));
-    assert!(!ok, "{args:?} succeeded");
-    assert_eq!(err.lines().count(), 1, "{err}");
+    let err = common::cli::fails(chainacc().args(args));
     for w in words {
         assert!(err.contains(w), "'{w}' missing from {err}");
     }
     err
 }
 
-/// Item 10: `tolerance --target --all` numbers its blocks as `ik --all` does and names the branch
+/// `tolerance --target --all` numbers its blocks as `ik --all` does and names the branch
 /// with the largest box; without `--all` it says which branch it analysed and how many others
 /// exist.
 #[test]
-fn item10_tolerance_names_its_branches() {
+fn tolerance_names_its_branches() {
     let all = tolerance_p0(&["--all", "--deg"]);
     for i in 0..4 {
         assert!(all.contains(&format!("\nbranch {i}:\n")), "{all}");
@@ -71,9 +70,9 @@ fn item10_tolerance_names_its_branches() {
     assert_eq!(j["solutions"][3]["branch"], 3);
 }
 
-/// Item 11 (a): a URDF given to analyze is recognised.
+/// A URDF given to analyze is recognised.
 #[test]
-fn item11a_analyze_a_urdf() {
+fn analyze_accepts_a_urdf() {
     let e = error_of(
         &["analyze", &rrr()],
         &[
@@ -85,10 +84,10 @@ fn item11a_analyze_a_urdf() {
     assert!(!e.contains("<robot"), "{e}");
 }
 
-/// Item 11 (b): a unit on some values of a list only is an error, for every list flag (the tool
+/// A unit on some values of a list only is an error, for every list flag (the tool
 /// per part: position, angles).
 #[test]
-fn item11b_units_on_some_values_only() {
+fn a_unit_on_some_values_of_a_list_only_is_an_error() {
     let r = rrr();
     let tol = ["tolerance", r.as_str()];
     let cases: [&[&str]; 8] = [
@@ -144,10 +143,10 @@ fn item11b_units_on_some_values_only() {
     ]));
 }
 
-/// Item 11 (c): an allowed error beyond the robot's reach is warned about, on stderr and in the
+/// An allowed error beyond the robot's reach is warned about, on stderr and in the
 /// analyze summary.
 #[test]
-fn item11c_allowed_errors_beyond_reach() {
+fn allowed_errors_beyond_reach_are_warned_about() {
     let (ok, _, err) = run(chainacc().args([
         "tolerance",
         &rrr(),
@@ -200,10 +199,10 @@ fn item11c_allowed_errors_beyond_reach() {
     assert!(err.is_empty(), "{err}");
 }
 
-/// Item 11 (e): the mixed-joint error names `--scale` for the command line and `joint_scale:`
+/// The mixed-joint error names `--scale` for the command line and `joint_scale:`
 /// for a config.
 #[test]
-fn item11e_mixed_joints_name_both_remedies() {
+fn the_mixed_joint_error_names_both_remedies() {
     let rt = path("tests/data/rough/rt.urdf");
     error_of(
         &[
@@ -244,9 +243,9 @@ fn item11e_mixed_joints_name_both_remedies() {
     );
 }
 
-/// Item 11 (f): `analyze --help` names everything it writes.
+/// `analyze --help` names everything it writes.
 #[test]
-fn item11f_analyze_help_names_every_output() {
+fn analyze_help_names_every_output() {
     let help = run_ok(chainacc().args(["analyze", "--help"]));
     for w in [
         "summary.json",
@@ -258,11 +257,11 @@ fn item11f_analyze_help_names_every_output() {
     }
 }
 
-/// Item 11 (g): a redundant arm's solutions are one continuous family: its dimension is said, a
+/// A redundant arm's solutions are one continuous family: its dimension is said, a
 /// few spread-out members shown, and `--joints` or a pose target recommended; the JSON keeps every
 /// member. For the double pendulum, whose second joint does not move the tip, n - rank.
 #[test]
-fn item11g_families_of_solutions() {
+fn families_of_solutions_are_summarised() {
     let ur5 = path("robots/ur5.urdf");
     let ik = [
         "ik",
@@ -320,10 +319,10 @@ fn item11g_families_of_solutions() {
     assert_eq!(j["family_dimension"], 1, "{j}");
 }
 
-/// Item 11 (h, i): the README's numbers are the program's: the near-singular threshold is 0.28
+/// The README's numbers are the program's: the near-singular threshold is 0.28
 /// deg (4.9e-3 rad) from the stretched R-R-R, and the certified table is printed whole.
 #[test]
-fn item11hi_readme_numbers_and_tables() {
+fn the_documented_threshold_and_the_certified_table() {
     let readme = std::fs::read_to_string(repo("README.md")).unwrap();
     let words = readme.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(words.contains("within 0.28 deg (4.9e-3 rad) of the stretched arm"));
@@ -371,10 +370,10 @@ fn item11hi_readme_numbers_and_tables() {
     assert_eq!(in_readme, printed[..13], "{out}");
 }
 
-/// Item 12: a certified value larger than the first-order value it certifies is explained where
+/// A certified value larger than the first-order value it certifies is explained where
 /// it is printed: the text, the HTML and the figure.
 #[test]
-fn item12_certified_above_first_order_is_explained() {
+fn a_certified_value_above_first_order_is_explained() {
     let text = tolerance_p0(&[
         "--seed",
         "15,37,-79",
@@ -408,12 +407,12 @@ fn item12_certified_above_first_order_is_explained() {
     );
 }
 
-/// Item 13: the singular values are those of numpy's SVD of the Jacobian (a committed reference,
+/// The singular values are those of numpy's SVD of the Jacobian (a committed reference,
 /// `tests/data/reference/numpy/`, near-singular configurations included), and the rank has an
 /// absolute floor: a Jacobian of rounding noise (a tool point on the only joint's axis) is rank 0
 /// and leaves the joint unconstrained, not allowed 1e13 rad.
 #[test]
-fn item13_conditioning_numerics() {
+fn conditioning_has_a_relative_and_an_absolute_floor() {
     let text =
         std::fs::read_to_string(repo("tests/data/reference/numpy/svd_reference.json")).unwrap();
     let reference: Value = serde_json::from_str(&text).unwrap();

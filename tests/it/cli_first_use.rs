@@ -1,6 +1,6 @@
-//! The rough edges a new user hits (issue 9, items 5 to 9), each through the real binary: flag
-//! errors and negative values, IK inside the joint limits, targets the chain only approaches,
-//! init's tip, and long chains. Items 10 to 13 are in `tests/rough_edges_output.rs`.
+//! What a new user hits first, each through the real binary: flag errors and negative values,
+//! IK inside the joint limits, targets the chain only approaches, init's tip, and long chains.
+//! The wording of the output is in `cli_output_wording.rs`.
 //!
 //! The corpus files used here are copies from example-robot-data
 //! (`tests/data/corpus/example-robot-data/`, with its licence).
@@ -21,22 +21,17 @@ fn corpus(rel: &str) -> String {
 /// Asserts a failure with exit code `code` and a single `chainacc: error: ...` line on stderr
 /// that contains every one of `words`; returns that line.
 fn fails(args: &[&str], code: i32, words: &[&str]) -> String {
-    let out = chainacc().args(args).output().unwrap();
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
-    let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
-    assert!(lines[0].starts_with("chainacc: error: "), "{err}");
+    let line = common::cli::fails_with(chainacc().args(args), code);
     for w in words {
-        assert!(lines[0].contains(w), "{args:?}: '{w}' missing from {err}");
+        assert!(line.contains(w), "{args:?}: '{w}' missing from {line}");
     }
-    lines[0].to_string()
+    line
 }
 
-/// Item 5: every value flag takes a negative number (and says what is wrong with it), every
+/// Every value flag takes a negative number (and says what is wrong with it), every
 /// clap error is one line with status 2, failures have status 1.
 #[test]
-fn item5_negative_values_and_one_line_errors() {
+fn negative_values_are_accepted_and_errors_are_one_line() {
     let rrr = path("robots/rrr.urdf");
     let neg = ["tolerance", &rrr, "--joints", "0.1,0.2,0.3", "--allowed"];
     fails(
@@ -83,10 +78,10 @@ fn item5_negative_values_and_one_line_errors() {
     fails(&["fk", &rrr], 2, &["--joints"]);
 }
 
-/// Item 6: IK prefers a converged solution inside the joint limits; when none exists it says so,
+/// IK prefers a converged solution inside the joint limits; when none exists it says so,
 /// in the text and in the JSON.
 #[test]
-fn item6_ik_inside_the_limits_and_a_warning_when_none_is() {
+fn ik_prefers_solutions_inside_the_limits_and_warns_when_none_is() {
     let baxter = corpus("baxter_description/urdf/baxter.urdf");
     let spec = ChainSpec {
         tip: Some("left_gripper".into()),
@@ -151,11 +146,11 @@ fn item6_ik_inside_the_limits_and_a_warning_when_none_is() {
     assert_eq!(j["solution_within_limits"], false);
 }
 
-/// Item 7: a target a planar arm can only approach is accepted within a hundredth of the
+/// A target a planar arm can only approach is accepted within a hundredth of the
 /// smallest allowed error, and its distance reported; IK errors print the target with every
 /// digit; `init` writes points its configs reach.
 #[test]
-fn item7_targets_only_approached() {
+fn targets_the_chain_only_approaches_are_reported_with_their_distance() {
     let two = corpus("asr_twodof_description/urdf/TwoDofs.urdf");
     let chain = urdf::load_chain(&two, &ChainSpec::default()).unwrap();
     let p = fk::tool_point(&chain, &[0.4, 0.9]);
@@ -231,10 +226,10 @@ fn item7_targets_only_approached() {
     }
 }
 
-/// Item 8: init's tip is the end of the arm, not a finger, and it says which it chose and which
+/// Init's tip is the end of the arm, not a finger, and it says which it chose and which
 /// others exist.
 #[test]
-fn item8_init_picks_the_arm_not_a_finger() {
+fn init_picks_the_arm_not_a_finger() {
     let tiago_text =
         std::fs::read_to_string(corpus("tiago_description/robots/tiago.urdf")).unwrap();
     // (Its xacro comments are another issue: without them the file is plain URDF.)
@@ -287,10 +282,10 @@ fn item8_init_picks_the_arm_not_a_finger() {
     }
 }
 
-/// Item 9: above 8 joints the reports list the worst corners and the counts, and the corner CSV
+/// Above 8 joints the reports list the worst corners and the counts, and the corner CSV
 /// keeps every corner.
 #[test]
-fn item9_long_chains_stay_readable() {
+fn long_chains_list_the_worst_corners_and_keep_every_corner_in_the_csv() {
     let dir = tempfile::tempdir().unwrap();
     let urdf = repo("tests/data/rough/snake10.urdf");
     let yaml = run_ok(chainacc().arg("init").arg(&urdf));
