@@ -1,7 +1,7 @@
 //! # chainacc: how accurate can a serial robot be?
 //!
 //! chainacc loads a serial chain from a URDF (or a xacro description, expanded natively by
-//! [`urdf::xacro`]), does its kinematics with the product of exponentials,
+//! the workspace crate [`chainacc_xacro`]), does its kinematics with the product of exponentials,
 //! and solves the inverse problem of error theory of Ursu-Fischer (2016): from allowed errors of the
 //! tool (position and orientation), the allowed joint errors, checked at the corners of the
 //! joint-error box, certified over the whole box, allocated for the largest box, and with their

@@ -17,8 +17,8 @@
 //! - `build`: the chain along a path: fixed joints folded, origins and link inertials kept.
 //! - `tip`: guessing a tip link when none is given.
 //! - `locate`: pointing messages at the line of an element.
-//! - [`source`]: reading a description file, plain URDF or xacro (expanded natively by
-//!   [`xacro`]).
+//! - [`source`]: reading a description file, plain URDF or xacro (expanded natively by the
+//!   workspace crate [`chainacc_xacro`]).
 
 mod build;
 mod locate;
@@ -27,7 +27,6 @@ mod parse;
 pub mod source;
 mod tip;
 mod tree;
-pub mod xacro;
 mod xml;
 
 use crate::error::Result;

@@ -1,14 +1,14 @@
-//! Reading a robot description file: plain URDF, or xacro expanded by [`super::xacro`].
+//! Reading a robot description file: plain URDF, or xacro expanded by [`chainacc_xacro`].
 //!
 //! A file is xacro when its name ends in `.xacro` (`robot.urdf.xacro`) or when its text uses xacro
-//! ([`xacro::looks_like_xacro`]: `<xacro:...>` elements or `${...}`/`$(...)` in attribute values,
-//! comments left out). Messages about the URDF that an expansion produced name the xacro file as
+//! ([`xacro::looks_like_xacro`]: `<xacro:...>` elements or `${...}`/`$(...)` in attribute
+//! values, comments left out). Messages about the URDF that an expansion produced name the xacro file as
 //! `FILE (xacro output)`; their line numbers are lines of `chainacc xacro FILE ARGS...`.
 
-use super::xacro::{self, XacroError, XacroOptions};
 use super::{ChainSpec, TipGuess, chain_from_str, guess_tip};
 use crate::error::{Error, Result};
 use crate::model::Chain;
+use chainacc_xacro::{self as xacro, XacroError, XacroOptions};
 use std::path::{Path, PathBuf};
 
 /// How xacro files are expanded: their args and where their packages are.

@@ -59,8 +59,4 @@ mod trajectory_rss;
 mod urdf_rpy_convention;
 mod xacro_chains;
 mod xacro_cli;
-mod xacro_detect;
-mod xacro_errors;
-mod xacro_expand;
-mod xacro_reference;
 mod yield_mc;

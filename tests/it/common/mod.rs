@@ -9,7 +9,7 @@
 //! * [`strategies`]: proptest strategies for random chains;
 //! * [`cli`]: running the real binary;
 //! * [`fuzz`]: the fuzzing machinery of `tests/fuzz_*.rs`;
-//! * [`xacro`]: the xacro test data, small xacro documents and a structural URDF comparison.
+//! * [`xacro`]: the xacro test data (the expander's own tests are in `crates/xacro/tests/`).
 //!
 //! Every test binary compiles this module and uses only part of it.
 #![allow(dead_code)]

@@ -19,7 +19,7 @@ pub(crate) struct Dict {
 
 impl Dict {
     /// Value stored under `key` (Python equality, so `1 == 1.0 == True`).
-    pub fn get(&self, key: &Value) -> Option<&Value> {
+    pub(crate) fn get(&self, key: &Value) -> Option<&Value> {
         self.entries
             .iter()
             .find(|(k, _)| py_eq(k, key))
@@ -27,7 +27,7 @@ impl Dict {
     }
 
     /// Inserts or replaces `key`.
-    pub fn insert(&mut self, key: Value, value: Value) {
+    pub(crate) fn insert(&mut self, key: Value, value: Value) {
         match self.entries.iter_mut().find(|(k, _)| py_eq(k, &key)) {
             Some(slot) => slot.1 = value,
             None => self.entries.push((key, value)),
@@ -58,12 +58,12 @@ pub(crate) enum Value {
 
 impl Value {
     /// Creates a string value.
-    pub fn str(s: impl Into<Rc<str>>) -> Value {
+    pub(crate) fn str(s: impl Into<Rc<str>>) -> Value {
         Value::Str(s.into())
     }
 
     /// Python's type name, for error messages.
-    pub fn type_name(&self) -> &'static str {
+    pub(crate) fn type_name(&self) -> &'static str {
         match self {
             Value::None => "NoneType",
             Value::Bool(_) => "bool",
@@ -80,7 +80,7 @@ impl Value {
     }
 
     /// Python truthiness.
-    pub fn truthy(&self) -> bool {
+    pub(crate) fn truthy(&self) -> bool {
         match self {
             Value::None => false,
             Value::Bool(b) => *b,
@@ -94,7 +94,7 @@ impl Value {
     }
 
     /// Python's `str(value)`.
-    pub fn to_py_str(&self) -> String {
+    pub(crate) fn to_py_str(&self) -> String {
         match self {
             Value::Str(s) => s.to_string(),
             other => other.repr(),
@@ -102,7 +102,7 @@ impl Value {
     }
 
     /// Python's `repr(value)`.
-    pub fn repr(&self) -> String {
+    pub(crate) fn repr(&self) -> String {
         match self {
             Value::None => "None".into(),
             Value::Bool(true) => "True".into(),
@@ -139,7 +139,7 @@ impl Value {
     }
 
     /// The value as a number, if it is one (`bool` counts as `int`).
-    pub fn as_num(&self) -> Option<Num> {
+    pub(crate) fn as_num(&self) -> Option<Num> {
         match self {
             Value::Bool(b) => Some(Num::Int(i64::from(*b))),
             Value::Int(i) => Some(Num::Int(*i)),
@@ -149,12 +149,12 @@ impl Value {
     }
 
     /// The value as an `f64`, if it is a number.
-    pub fn as_f64(&self) -> Option<f64> {
+    pub(crate) fn as_f64(&self) -> Option<f64> {
         self.as_num().map(Num::to_f64)
     }
 
     /// The value as an integer index (ints and bools only).
-    pub fn as_index(&self) -> Result<i64, EvalError> {
+    pub(crate) fn as_index(&self) -> Result<i64, EvalError> {
         match self.as_num() {
             Some(Num::Int(i)) => Ok(i),
             _ => Err(EvalError::Type(format!(
@@ -174,7 +174,7 @@ pub(crate) enum Num {
 
 impl Num {
     /// Converts to `f64`.
-    pub fn to_f64(self) -> f64 {
+    pub(crate) fn to_f64(self) -> f64 {
         match self {
             Num::Int(i) => i as f64,
             Num::Float(f) => f,

@@ -39,7 +39,7 @@ pub(crate) struct Scopes {
 
 impl Scopes {
     /// An arena holding only the top-level table (index 0).
-    pub fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Scopes {
             tables: vec![Table::default()],
         }
@@ -47,7 +47,7 @@ impl Scopes {
 
     /// Creates a table below `parent`; `namespace` marks tables made by
     /// `<xacro:include ns=...>`.
-    pub fn push(&mut self, parent: Option<usize>, namespace: bool) -> usize {
+    pub(crate) fn push(&mut self, parent: Option<usize>, namespace: bool) -> usize {
         self.tables.push(Table {
             parent,
             vars: HashMap::new(),
@@ -57,17 +57,17 @@ impl Scopes {
     }
 
     /// The parent table.
-    pub fn parent(&self, t: usize) -> Option<usize> {
+    pub(crate) fn parent(&self, t: usize) -> Option<usize> {
         self.tables.get(t).and_then(|t| t.parent)
     }
 
     /// Whether `t` is a namespace table.
-    pub fn is_namespace(&self, t: usize) -> bool {
+    pub(crate) fn is_namespace(&self, t: usize) -> bool {
         self.tables.get(t).is_some_and(|t| t.namespace)
     }
 
     /// The outermost table above `t` (Python's `Table.top()`).
-    pub fn top(&self, mut t: usize) -> usize {
+    pub(crate) fn top(&self, mut t: usize) -> usize {
         while let Some(p) = self.parent(t) {
             t = p;
         }
@@ -75,7 +75,7 @@ impl Scopes {
     }
 
     /// The table that holds `name`, searching from `t` outwards.
-    pub fn find(&self, mut t: usize, name: &str) -> Option<usize> {
+    pub(crate) fn find(&self, mut t: usize, name: &str) -> Option<usize> {
         loop {
             let table = self.tables.get(t)?;
             if table.vars.contains_key(name) {
@@ -86,19 +86,19 @@ impl Scopes {
     }
 
     /// The entry for `name` in table `t` itself.
-    pub fn get_local(&self, t: usize, name: &str) -> Option<&Entry> {
+    pub(crate) fn get_local(&self, t: usize, name: &str) -> Option<&Entry> {
         self.tables.get(t).and_then(|t| t.vars.get(name))
     }
 
     /// Stores `name` in table `t`.
-    pub fn set(&mut self, t: usize, name: &str, entry: Entry) {
+    pub(crate) fn set(&mut self, t: usize, name: &str, entry: Entry) {
         if let Some(table) = self.tables.get_mut(t) {
             table.vars.insert(name.to_string(), entry);
         }
     }
 
     /// Removes `name` from `t` and all tables above it.
-    pub fn remove(&mut self, mut t: usize, name: &str) {
+    pub(crate) fn remove(&mut self, mut t: usize, name: &str) {
         loop {
             let Some(table) = self.tables.get_mut(t) else {
                 return;
@@ -112,7 +112,7 @@ impl Scopes {
     }
 
     /// All names visible from `t` (for suggestions).
-    pub fn visible_names(&self, mut t: usize) -> Vec<String> {
+    pub(crate) fn visible_names(&self, mut t: usize) -> Vec<String> {
         let mut names = Vec::new();
         while let Some(table) = self.tables.get(t) {
             names.extend(table.vars.keys().cloned());
@@ -162,14 +162,14 @@ pub(crate) struct MacroScopes {
 
 impl MacroScopes {
     /// An arena holding only the top-level table.
-    pub fn new() -> Self {
+    pub(crate) fn new() -> Self {
         MacroScopes {
             tables: vec![MacroTable::default()],
         }
     }
 
     /// Creates a table below `parent`.
-    pub fn push(&mut self, parent: Option<usize>) -> usize {
+    pub(crate) fn push(&mut self, parent: Option<usize>) -> usize {
         self.tables.push(MacroTable {
             parent,
             entries: HashMap::new(),
@@ -178,7 +178,7 @@ impl MacroScopes {
     }
 
     /// Looks `name` up from `t` outwards.
-    pub fn get(&self, mut t: usize, name: &str) -> Option<MacroEntry> {
+    pub(crate) fn get(&self, mut t: usize, name: &str) -> Option<MacroEntry> {
         loop {
             let table = self.tables.get(t)?;
             if let Some(e) = table.entries.get(name) {
@@ -189,14 +189,14 @@ impl MacroScopes {
     }
 
     /// Defines `name` in `t` itself.
-    pub fn set(&mut self, t: usize, name: &str, entry: MacroEntry) {
+    pub(crate) fn set(&mut self, t: usize, name: &str, entry: MacroEntry) {
         if let Some(table) = self.tables.get_mut(t) {
             table.entries.insert(name.to_string(), entry);
         }
     }
 
     /// All macro names visible from `t`, namespaced ones as `ns.name`.
-    pub fn visible_names(&self, t: usize) -> Vec<String> {
+    pub(crate) fn visible_names(&self, t: usize) -> Vec<String> {
         let mut names = Vec::new();
         self.collect(t, "", &mut names, 0);
         names.sort();

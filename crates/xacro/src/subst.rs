@@ -158,7 +158,12 @@ impl Expander<'_> {
 
     /// Resolves one `$(...)` substitution (after `${}` inside it were
     /// evaluated); `written` is the original text for messages.
-    pub fn substitute(&mut self, s: &str, written: &str, loc: &Loc) -> Result<String, XacroError> {
+    pub(crate) fn substitute(
+        &mut self,
+        s: &str,
+        written: &str,
+        loc: &Loc,
+    ) -> Result<String, XacroError> {
         if s == "$(cwd)" {
             let cwd = std::env::current_dir().unwrap_or_default();
             return Ok(cwd.display().to_string());

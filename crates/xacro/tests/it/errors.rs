@@ -4,8 +4,8 @@ use crate::common;
 
 use std::path::Path;
 
-use chainacc::urdf::xacro::{ErrorKind, XacroOptions, expand_str, expand_str_full};
-use common::xacro::{doc, err};
+use chainacc_xacro::{ErrorKind, XacroOptions, expand_str, expand_str_full};
+use common::{doc, err};
 
 #[test]
 fn long_property_chains() {
@@ -23,7 +23,7 @@ fn long_property_chains() {
         ));
         body
     };
-    assert!(common::xacro::x(&chain(300)).contains("<a v=\"300\"/>"));
+    assert!(common::x(&chain(300)).contains("<a v=\"300\"/>"));
     let e = err(&chain(1000));
     assert!(e.contains("too deep property definition"), "{}", &e[..200]);
     // exponential macro expansion stops at the element budget
@@ -176,7 +176,7 @@ fn malformed_input_gives_errors_not_panics() {
         }
     }
     // random mutations of a real description
-    let data = common::xacro::data_dir();
+    let data = common::data_dir();
     let text =
         std::fs::read_to_string(data.join("ur_description/urdf/inc/ur_common.xacro")).unwrap();
     let bytes = text.as_bytes();

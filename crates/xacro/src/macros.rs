@@ -86,7 +86,7 @@ pub(crate) fn parse_macro_arg(s: &str) -> ParamSpec<'_> {
 
 impl Expander<'_> {
     /// `<xacro:macro name params>`.
-    pub fn define_macro(&mut self, e: &Element, macros: usize) -> Result<(), XacroError> {
+    pub(crate) fn define_macro(&mut self, e: &Element, macros: usize) -> Result<(), XacroError> {
         self.check_attrs(e, &["name", "params"]);
         let mut name = self.required(e, "name")?.to_string();
         let bad = |msg: String| self.error_at(&e.loc, ErrorKind::Directive(msg));
@@ -340,7 +340,7 @@ impl Expander<'_> {
     }
 
     /// A macro call `<xacro:NAME attrs>blocks</xacro:NAME>`.
-    pub fn call_macro(
+    pub(crate) fn call_macro(
         &mut self,
         node: &Element,
         syms: usize,

@@ -13,7 +13,7 @@
 //!
 //! ```
 //! use std::path::Path;
-//! use chainacc::urdf::xacro::{expand_str, XacroOptions};
+//! use chainacc_xacro::{expand_str, XacroOptions};
 //!
 //! let text = r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
 //!   <xacro:property name="l" value="0.5"/>

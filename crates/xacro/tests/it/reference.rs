@@ -1,11 +1,11 @@
 //! Real robot descriptions against the Python xacro reference expansions in
-//! `tests/data/xacro/expected/` (regenerate with
+//! the repository's `tests/data/xacro/expected/` (regenerate with
 //! `tests/reference/expand_reference.sh`).
 
 use crate::common;
 
-use chainacc::urdf::xacro::{expand_file, expand_file_full};
-use common::xacro::{
+use chainacc_xacro::{expand_file, expand_file_full};
+use common::{
     FRANKA_ARMS, UR_TYPES, VARIANTS, assert_same_model, assert_same_tree, data_dir, options,
     without_banner,
 };
@@ -34,7 +34,7 @@ fn universal_robots_match_python_xacro() {
         let opts = options(&[("ur_type", ur_type), ("name", "ur")]);
         let got = expand_file(&file, &opts).unwrap_or_else(|e| panic!("{ur_type}: {e}"));
         check(ur_type, &got);
-        let model = common::xacro::model(&got);
+        let model = common::model(&got);
         assert_eq!(model.joints.len(), 12, "{ur_type}");
         assert_eq!(model.joints["shoulder_pan_joint"].kind, "revolute");
     }
@@ -54,7 +54,7 @@ fn franka_arms_match_python_xacro() {
                 expansion.warnings
             );
             check(&name, &expansion.urdf);
-            let model = common::xacro::model(&expansion.urdf);
+            let model = common::model(&expansion.urdf);
             assert_eq!(
                 model.joints.contains_key(&format!("{arm}_finger_joint1")),
                 hand == "true"
@@ -77,7 +77,7 @@ fn ur_kinematics_come_from_the_yaml_files() {
     // the joint origins are the values of config/<type>/default_kinematics.yaml
     let file = data_dir().join("ur_description/urdf/ur.urdf.xacro");
     let got = expand_file(&file, &options(&[("ur_type", "ur10e"), ("name", "ur")])).unwrap();
-    let model = common::xacro::model(&got);
+    let model = common::model(&got);
     let lift = &model.joints["shoulder_lift_joint"];
     // the YAML value (1.570796327), not pi/2
     assert_eq!(

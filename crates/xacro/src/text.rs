@@ -193,7 +193,7 @@ impl Host for ExprHost<'_, '_> {
 
 impl Expander<'_> {
     /// Looks a property up from table `t`, evaluating lazy values.
-    pub fn lookup(&mut self, t: usize, name: &str) -> Result<Option<Value>, EvalError> {
+    pub(crate) fn lookup(&mut self, t: usize, name: &str) -> Result<Option<Value>, EvalError> {
         let Some(holder) = self.scopes.find(t, name) else {
             return Ok(None);
         };
@@ -229,7 +229,13 @@ impl Expander<'_> {
     }
 
     /// Turns an expression error into a located error.
-    pub fn locate(&self, err: EvalError, written: &str, table: usize, loc: &Loc) -> XacroError {
+    pub(crate) fn locate(
+        &self,
+        err: EvalError,
+        written: &str,
+        table: usize,
+        loc: &Loc,
+    ) -> XacroError {
         match err {
             EvalError::Host(e) if e.file().is_some() => e,
             EvalError::Host(e) => self.error_at(loc, e.into_kind()),
@@ -257,7 +263,12 @@ impl Expander<'_> {
 
     /// Evaluates text in table `t`: a single piece keeps its type, several
     /// pieces are joined with Python's `str()`.
-    pub fn eval_text(&mut self, text: &str, t: usize, loc: &Loc) -> Result<Value, XacroError> {
+    pub(crate) fn eval_text(
+        &mut self,
+        text: &str,
+        t: usize,
+        loc: &Loc,
+    ) -> Result<Value, XacroError> {
         if !text.contains('$') {
             return Ok(Value::str(text));
         }
@@ -305,7 +316,7 @@ impl Expander<'_> {
     }
 
     /// Host functions of the `xacro` namespace.
-    pub fn call_host(
+    pub(crate) fn call_host(
         &mut self,
         func: &str,
         args: &[Value],
@@ -365,7 +376,7 @@ impl Expander<'_> {
     }
 
     /// Resolves `name` relative to the directory of the current file.
-    pub fn abs_filename(&self, name: &str) -> std::path::PathBuf {
+    pub(crate) fn abs_filename(&self, name: &str) -> std::path::PathBuf {
         let p = std::path::Path::new(name);
         if p.is_absolute() {
             return p.to_path_buf();
@@ -378,7 +389,7 @@ impl Expander<'_> {
     }
 
     /// The error for an undefined arg.
-    pub fn undefined_arg(&self, name: &str, written: &str) -> ErrorKind {
+    pub(crate) fn undefined_arg(&self, name: &str, written: &str) -> ErrorKind {
         let suggestion = suggest(name, self.args.keys().map(String::as_str));
         ErrorKind::UndefinedArg {
             name: name.into(),
@@ -388,7 +399,7 @@ impl Expander<'_> {
     }
 
     /// The current file.
-    pub fn current_file(&self) -> Rc<std::path::PathBuf> {
+    pub(crate) fn current_file(&self) -> Rc<std::path::PathBuf> {
         self.filestack.last().cloned().unwrap_or_default()
     }
 }

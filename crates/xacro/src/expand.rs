@@ -82,7 +82,7 @@ pub(crate) struct Expander<'o> {
 
 impl<'o> Expander<'o> {
     /// A fresh expander for a document at `file`.
-    pub fn new(opts: &'o XacroOptions, file: &Path) -> Self {
+    pub(crate) fn new(opts: &'o XacroOptions, file: &Path) -> Self {
         let root_dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
         Expander {
             opts,
@@ -105,14 +105,14 @@ impl<'o> Expander<'o> {
     }
 
     /// The value of arg `name`, noting that the document reads it.
-    pub fn arg_value(&self, name: &str) -> Option<&String> {
+    pub(crate) fn arg_value(&self, name: &str) -> Option<&String> {
         self.args_seen.borrow_mut().insert(name.to_string());
         self.args.get(name)
     }
 
     /// The caller's args that the document has not declared or read, as messages (a misspelt
     /// name would otherwise leave its default in place without a word).
-    pub fn unused_args(&self) -> Vec<String> {
+    pub(crate) fn unused_args(&self) -> Vec<String> {
         let seen = self.args_seen.borrow();
         let mut out = Vec::new();
         for (name, _) in &self.opts.args {
@@ -131,7 +131,7 @@ impl<'o> Expander<'o> {
     }
 
     /// A new, empty output frame.
-    pub fn frame(&mut self) -> Frame {
+    pub(crate) fn frame(&mut self) -> Frame {
         self.next_id += 1;
         Frame {
             id: self.next_id,
@@ -142,7 +142,7 @@ impl<'o> Expander<'o> {
     }
 
     /// An error at `loc`, with the current macro call chain.
-    pub fn error_at(&self, loc: &Loc, kind: ErrorKind) -> XacroError {
+    pub(crate) fn error_at(&self, loc: &Loc, kind: ErrorKind) -> XacroError {
         XacroError::at(kind, &loc.file, loc.line, &self.root_dir).with_trail(self.trail())
     }
 
@@ -165,7 +165,7 @@ impl<'o> Expander<'o> {
     }
 
     /// Records a warning (Python xacro prints these to stderr).
-    pub fn warn(&mut self, loc: &Loc, msg: impl std::fmt::Display) {
+    pub(crate) fn warn(&mut self, loc: &Loc, msg: impl std::fmt::Display) {
         let file = super::error::display_path(&loc.file, &self.root_dir);
         self.warnings
             .push(format!("{file}:{}: warning: {msg}", loc.line));
@@ -173,7 +173,7 @@ impl<'o> Expander<'o> {
 
     /// Appends `child`'s nodes to `out` (content-only replacement), moving
     /// the comment barrier along.
-    pub fn splice(&mut self, out: &mut Frame, child: Frame) {
+    pub(crate) fn splice(&mut self, out: &mut Frame, child: Frame) {
         if let Barrier::At { frame, index } = self.barrier
             && frame == child.id
         {
@@ -187,7 +187,11 @@ impl<'o> Expander<'o> {
 
     /// Python xacro's `remove_previous_comments`: drops the comments directly
     /// before a directive. Returns a token to pass to [`Self::settle_barrier`].
-    pub fn remove_previous_comments(&mut self, out: &mut Frame, has_next: bool) -> Option<u64> {
+    pub(crate) fn remove_previous_comments(
+        &mut self,
+        out: &mut Frame,
+        has_next: bool,
+    ) -> Option<u64> {
         let at_barrier = |b: Barrier, pos: usize| {
             b == Barrier::At {
                 frame: out.id,
@@ -226,7 +230,7 @@ impl<'o> Expander<'o> {
     }
 
     /// Places a pending barrier after the directive's content.
-    pub fn settle_barrier(&mut self, out: &Frame, token: Option<u64>) {
+    pub(crate) fn settle_barrier(&mut self, out: &Frame, token: Option<u64>) {
         if let Some(token) = token
             && self.barrier
                 == (Barrier::Pending {
@@ -254,7 +258,7 @@ impl<'o> Expander<'o> {
 
     /// Processes the children of `parent` in the given scopes, appending the
     /// result to `out`.
-    pub fn eval_children(
+    pub(crate) fn eval_children(
         &mut self,
         parent: &Element,
         syms: usize,
@@ -294,7 +298,7 @@ impl<'o> Expander<'o> {
 
     /// Dispatches one element: a xacro directive, a macro call or a plain
     /// element.
-    pub fn eval_node(
+    pub(crate) fn eval_node(
         &mut self,
         e: &Element,
         syms: usize,
@@ -332,7 +336,7 @@ impl<'o> Expander<'o> {
 
     /// Evaluates the attributes of `e` (dropping `xacro:*` ones and the
     /// xacro namespace declaration).
-    pub fn eval_attrs(&mut self, e: &Element, syms: usize) -> Result<Vec<Attr>, XacroError> {
+    pub(crate) fn eval_attrs(&mut self, e: &Element, syms: usize) -> Result<Vec<Attr>, XacroError> {
         let mut attrs = Vec::with_capacity(e.attrs.len());
         for a in &e.attrs {
             if a.name.starts_with("xacro:") || a.name == "xmlns:xacro" {
@@ -353,7 +357,7 @@ impl<'o> Expander<'o> {
     }
 
     /// Expands a plain element: its attributes and its children.
-    pub fn eval_element(
+    pub(crate) fn eval_element(
         &mut self,
         e: &Element,
         syms: usize,
@@ -392,7 +396,7 @@ impl<'o> Expander<'o> {
 
     /// Expands `e` like a plain element but returns its children as a frame,
     /// to be spliced in place of a directive (`**block`s, included files).
-    pub fn eval_content(
+    pub(crate) fn eval_content(
         &mut self,
         e: &Element,
         syms: usize,
@@ -406,7 +410,7 @@ impl<'o> Expander<'o> {
 
     /// Lifts the `xmlns:*` declarations of `e` (an included root or a macro
     /// body) to the element that receives its content.
-    pub fn lift_namespaces(e: &Element, out: &mut Frame) {
+    pub(crate) fn lift_namespaces(e: &Element, out: &mut Frame) {
         for a in &e.attrs {
             if a.name.starts_with("xmlns:") && a.name != "xmlns:xacro" {
                 out.ns_attrs.push((a.name.clone(), a.value.clone()));

@@ -50,7 +50,7 @@ pub(crate) struct Element {
 
 impl Element {
     /// The value of attribute `name`.
-    pub fn attr(&self, name: &str) -> Option<&str> {
+    pub(crate) fn attr(&self, name: &str) -> Option<&str> {
         self.attrs
             .iter()
             .find(|a| a.name == name)
@@ -58,12 +58,12 @@ impl Element {
     }
 
     /// The attribute `name` itself.
-    pub fn attr_node(&self, name: &str) -> Option<&Attr> {
+    pub(crate) fn attr_node(&self, name: &str) -> Option<&Attr> {
         self.attrs.iter().find(|a| a.name == name)
     }
 
     /// Sets (or adds) an attribute.
-    pub fn set_attr(&mut self, name: &str, value: String) {
+    pub(crate) fn set_attr(&mut self, name: &str, value: String) {
         match self.attrs.iter_mut().find(|a| a.name == name) {
             Some(a) => a.value = value,
             None => self.attrs.push(Attr {

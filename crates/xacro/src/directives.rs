@@ -31,7 +31,7 @@ pub(crate) fn is_identifier(name: &str) -> bool {
 
 impl Expander<'_> {
     /// A required attribute of a directive.
-    pub fn required<'e>(&self, e: &'e Element, name: &str) -> Result<&'e str, XacroError> {
+    pub(crate) fn required<'e>(&self, e: &'e Element, name: &str) -> Result<&'e str, XacroError> {
         e.attr(name).ok_or_else(|| {
             self.error_at(
                 &e.loc,
@@ -41,7 +41,7 @@ impl Expander<'_> {
     }
 
     /// Warns about attributes a directive does not know.
-    pub fn check_attrs(&mut self, e: &Element, allowed: &[&str]) {
+    pub(crate) fn check_attrs(&mut self, e: &Element, allowed: &[&str]) {
         let extra: Vec<&str> = e
             .attrs
             .iter()
@@ -107,7 +107,7 @@ impl Expander<'_> {
     }
 
     /// `<xacro:property>`.
-    pub fn property(&mut self, e: &Element, syms: usize) -> Result<(), XacroError> {
+    pub(crate) fn property(&mut self, e: &Element, syms: usize) -> Result<(), XacroError> {
         self.check_attrs(
             e,
             &["name", "value", "default", "remove", "scope", "lazy_eval"],
@@ -193,7 +193,7 @@ impl Expander<'_> {
     }
 
     /// `<xacro:arg name default>`: defaults for args not given by the caller.
-    pub fn arg(
+    pub(crate) fn arg(
         &mut self,
         e: &Element,
         syms: usize,
@@ -216,7 +216,7 @@ impl Expander<'_> {
     }
 
     /// `<xacro:if value>` and `<xacro:unless value>`.
-    pub fn conditional(
+    pub(crate) fn conditional(
         &mut self,
         e: &Element,
         syms: usize,
@@ -250,7 +250,7 @@ impl Expander<'_> {
     }
 
     /// `<xacro:element xacro:name=...>`: an element with a computed name.
-    pub fn element(
+    pub(crate) fn element(
         &mut self,
         e: &Element,
         syms: usize,
@@ -272,7 +272,7 @@ impl Expander<'_> {
     }
 
     /// `<xacro:attribute name value>`: sets an attribute of the enclosing element.
-    pub fn attribute(
+    pub(crate) fn attribute(
         &mut self,
         e: &Element,
         syms: usize,
@@ -291,7 +291,7 @@ impl Expander<'_> {
     }
 
     /// `<xacro:insert_block name>`.
-    pub fn insert_block(
+    pub(crate) fn insert_block(
         &mut self,
         e: &Element,
         syms: usize,
@@ -321,7 +321,7 @@ impl Expander<'_> {
     }
 
     /// `<xacro:include filename [ns] [optional]>`.
-    pub fn include(
+    pub(crate) fn include(
         &mut self,
         e: &Element,
         syms: usize,

@@ -4,8 +4,8 @@ use crate::common;
 
 use std::path::Path;
 
-use chainacc::urdf::xacro::looks_like_xacro;
-use common::xacro::data_dir;
+use chainacc_xacro::looks_like_xacro;
+use common::data_dir;
 
 fn files_with(dir: &Path, ext: &str, out: &mut Vec<std::path::PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {

@@ -101,7 +101,7 @@ pub(crate) struct PackageResolver {
 
 impl PackageResolver {
     /// A resolver for the given options.
-    pub fn new(opts: &XacroOptions) -> Self {
+    pub(crate) fn new(opts: &XacroOptions) -> Self {
         PackageResolver {
             // relative directories would otherwise be joined to the including file's directory
             explicit: opts
@@ -120,7 +120,7 @@ impl PackageResolver {
     }
 
     /// The directory of package `pkg`.
-    pub fn find(&mut self, pkg: &str) -> Option<PathBuf> {
+    pub(crate) fn find(&mut self, pkg: &str) -> Option<PathBuf> {
         if let Some(hit) = self.cache.get(pkg) {
             return hit.clone();
         }

@@ -34,7 +34,7 @@ impl Host for Vars {
 
 fn vars() -> Vars {
     let yaml = "kinematics:\n  shoulder: {x: 0.1, z: 0.1625, roll: !degrees 90}\n  list: [1, 2.5, three]\nname: ur5e\n";
-    let config = crate::urdf::xacro::yaml::load(yaml, Path::new("k.yaml")).unwrap();
+    let config = crate::yaml::load(yaml, Path::new("k.yaml")).unwrap();
     let mut m = HashMap::new();
     m.insert("config".to_string(), config);
     m.insert("prefix".to_string(), Value::str("left_"));

@@ -4,8 +4,8 @@ use crate::common;
 
 use std::path::Path;
 
-use chainacc::urdf::xacro::{XacroOptions, expand_file, expand_str};
-use common::xacro::{err, run_with, x, x_with};
+use chainacc_xacro::{XacroOptions, expand_file, expand_str};
+use common::{err, run_with, x, x_with};
 
 #[test]
 fn properties() {

@@ -125,7 +125,7 @@ pub(crate) fn write_document(before: &[Node], root: &Element, after: &[Node]) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::urdf::xacro::dom::{Attr, Loc};
+    use crate::dom::{Attr, Loc};
     use std::path::PathBuf;
     use std::rc::Rc;
 
