@@ -1,30 +1,9 @@
 //! "Did you mean ...?" for misspelt keys, enum values, units and link names.
 //!
-//! A suggestion is the candidate closest to the word by Levenshtein distance (case-insensitive),
-//! at most 2 edits away and fewer edits than half the word's length, so that a one-letter key is
-//! never "corrected" into another one-letter key. Ties go to the first candidate in the list.
-
-/// The Levenshtein (edit) distance between `a` and `b`, counted in `char`s.
-///
-/// # Example
-/// ```
-/// assert_eq!(chainacc::suggest::levenshtein("positon", "position"), 1);
-/// assert_eq!(chainacc::suggest::levenshtein("kitten", "sitting"), 3);
-/// ```
-pub fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = diagonal + usize::from(ca != cb);
-            diagonal = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(diagonal + 1);
-        }
-    }
-    row[b.len()]
-}
+//! A suggestion is the candidate closest to the word by Levenshtein distance (case-insensitive,
+//! counted in `char`s: [`strsim::levenshtein`], which the xacro expander uses too), at most 2
+//! edits away and fewer edits than half the word's length, so that a one-letter key is never
+//! "corrected" into another one-letter key. Ties go to the first candidate in the list.
 
 /// The candidate closest to `word`, if one is close enough (see the module docs).
 ///
@@ -43,7 +22,7 @@ pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         if c == word {
             continue;
         }
-        let d = levenshtein(&lower, &c.to_lowercase());
+        let d = strsim::levenshtein(&lower, &c.to_lowercase());
         let close = d <= limit || (d == 0 && !c.is_empty());
         if close && best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, c));
@@ -83,13 +62,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn distances() {
-        assert_eq!(levenshtein("", ""), 0);
-        assert_eq!(levenshtein("abc", ""), 3);
-        assert_eq!(levenshtein("", "abc"), 3);
-        assert_eq!(levenshtein("flaw", "lawn"), 2);
-        assert_eq!(levenshtein("µm", "um"), 1);
-        assert_eq!(levenshtein("joint_scale", "joint_scael"), 2);
+    fn distances_are_counted_in_chars() {
+        // strsim's distance, checked by hand: one edit per changed, dropped or added `char`
+        let d = strsim::levenshtein;
+        assert_eq!(d("", ""), 0);
+        assert_eq!(d("abc", ""), 3);
+        assert_eq!(d("", "abc"), 3);
+        assert_eq!(d("kitten", "sitting"), 3);
+        assert_eq!(d("flaw", "lawn"), 2);
+        assert_eq!(d("µm", "um"), 1);
+        assert_eq!(d("joint_scale", "joint_scael"), 2);
     }
 
     #[test]

@@ -221,23 +221,9 @@ pub(crate) fn display_path(path: &Path, root: &Path) -> String {
     }
 }
 
-/// Levenshtein distance between two strings (by characters).
-pub(crate) fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
-/// The candidate closest to `name`, if it is close enough to be a likely typo.
+/// The candidate closest to `name` by Levenshtein distance ([`strsim::levenshtein`], in
+/// `char`s), if it is close enough to be a likely typo: at most a third of the name's length
+/// away (1 to 4 edits); ties go to the candidate first in sort order.
 pub(crate) fn suggest<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
@@ -246,7 +232,7 @@ pub(crate) fn suggest<'a>(
     candidates
         .into_iter()
         .filter(|c| *c != name && !c.starts_with('*'))
-        .map(|c| (levenshtein(name, c), c))
+        .map(|c| (strsim::levenshtein(name, c), c))
         .filter(|(d, _)| *d <= limit)
         .min()
         .map(|(_, c)| c.to_string())
@@ -258,12 +244,18 @@ mod tests {
 
     #[test]
     fn suggestions() {
-        assert_eq!(levenshtein("kitten", "sitting"), 3);
         assert_eq!(
             suggest("ur_robt", ["ur_robot", "cylinder_inertial"]),
             Some("ur_robot".into())
         );
         assert_eq!(suggest("xyz", ["completely_different"]), None);
+        // a third of the length: 1 edit for "arm_l", 2 for "shoulder"
+        assert_eq!(suggest("arm_l", ["arm_len"]), None);
+        assert_eq!(suggest("shouldr", ["shoulder"]), Some("shoulder".into()));
+        assert_eq!(suggest("shulr_o", ["shoulder_o"]), None);
+        // a tie goes to the first in sort order; the name itself and `*block` params never
+        assert_eq!(suggest("ab_c", ["ab_d", "ab_b"]), Some("ab_b".into()));
+        assert_eq!(suggest("blk", ["blk", "*blk_"]), None);
     }
 
     #[test]
