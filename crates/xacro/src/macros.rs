@@ -271,21 +271,19 @@ impl Expander<'_> {
     ) -> Result<Value, XacroError> {
         match self.lookup(syms, param) {
             Ok(Some(v)) => Ok(v),
-            Ok(None) => {
-                match super::expr::builtins::global(param, super::expr::builtins::Scope::Xacro) {
-                    Some(v) => Ok(v),
-                    None => match default {
-                        Some(d) => self.eval_text(d, syms, &node.loc),
-                        None => {
-                            let msg = format!(
-                                "macro '{}': undefined property to forward: '{param}'",
-                                m.name
-                            );
-                            Err(self.macro_error(node, msg))
-                        }
-                    },
-                }
-            }
+            Ok(None) => match super::expr::names::global(param, super::expr::host::Scope::Xacro) {
+                Some(v) => Ok(v),
+                None => match default {
+                    Some(d) => self.eval_text(d, syms, &node.loc),
+                    None => {
+                        let msg = format!(
+                            "macro '{}': undefined property to forward: '{param}'",
+                            m.name
+                        );
+                        Err(self.macro_error(node, msg))
+                    }
+                },
+            },
             Err(e) => Err(self.locate(e, &format!("{param}:=^"), syms, &node.loc)),
         }
     }

@@ -5,10 +5,11 @@ use super::dom::Loc;
 use super::error::{ErrorKind, XacroError};
 use super::expand::Expander;
 use super::expr::EvalError;
-use super::expr::builtins::{Scope, global, parse_float, parse_int};
-use super::expr::eval::Host;
+use super::expr::builtins::{parse_float, parse_int};
+use super::expr::host::{Host, Scope};
+use super::expr::names::global;
+use super::expr::safe::safe_eval;
 use super::expr::value::Value;
-use super::text::eval_expr;
 
 const VALID: [&str; 5] = ["find", "env", "optenv", "dirname", "arg"];
 
@@ -213,7 +214,7 @@ impl Expander<'_> {
             ));
         }
         let mut host = SubstHost { ex: self };
-        match eval_expr(expr, &mut host) {
+        match safe_eval(expr, &mut host) {
             Ok(v) => Ok(v.to_py_str()),
             Err(EvalError::Host(e)) if e.file().is_some() => Err(e),
             Err(EvalError::Host(e)) => Err(self.error_at(loc, e.into_kind())),

@@ -8,9 +8,9 @@ use super::dom::Loc;
 use super::error::{ErrorKind, XacroError, suggest};
 use super::expand::Expander;
 use super::expr::EvalError;
-use super::expr::builtins::{Scope, parse_float, parse_int};
-use super::expr::eval::{Host, eval};
-use super::expr::parser::{Expr, parse};
+use super::expr::builtins::{parse_float, parse_int};
+use super::expr::host::{Host, Scope};
+use super::expr::safe::safe_eval;
 use super::expr::value::Value;
 use super::scope::Entry;
 
@@ -118,46 +118,6 @@ fn loc_at(loc: &Loc, text: &str, offset: usize) -> Loc {
         file: loc.file.clone(),
         line: loc.line + lines as u32,
     }
-}
-
-/// Rejects names starting with `__`, as Python xacro's `safe_eval` does.
-fn check_names(expr: &Expr) -> Result<(), EvalError> {
-    if let Expr::Name(n) | Expr::Attr(_, n) = expr
-        && n.starts_with("__")
-    {
-        return Err(EvalError::Syntax(format!("use of invalid name '{n}'")));
-    }
-    let all = |items: &[Expr]| items.iter().try_for_each(check_names);
-    match expr {
-        Expr::List(items) | Expr::Tuple(items) => all(items),
-        Expr::Dict(entries) => entries
-            .iter()
-            .try_for_each(|(k, v)| check_names(k).and(check_names(v))),
-        Expr::Unary(_, a) | Expr::Attr(a, _) => check_names(a),
-        Expr::Binary(_, a, b) | Expr::And(a, b) | Expr::Or(a, b) | Expr::Index(a, b) => {
-            check_names(a).and(check_names(b))
-        }
-        Expr::Compare(a, rest) => {
-            check_names(a).and(rest.iter().try_for_each(|(_, e)| check_names(e)))
-        }
-        Expr::IfElse { cond, then, other } => check_names(cond)
-            .and(check_names(then))
-            .and(check_names(other)),
-        Expr::Slice(a, parts) => {
-            check_names(a).and(parts.iter().flatten().try_for_each(|p| check_names(p)))
-        }
-        Expr::Call(f, args, kwargs) => check_names(f)
-            .and(all(args))
-            .and(kwargs.iter().try_for_each(|(_, e)| check_names(e))),
-        _ => Ok(()),
-    }
-}
-
-/// Evaluates `src` as a Python expression against `host`.
-pub(crate) fn eval_expr(src: &str, host: &mut dyn Host) -> Result<Value, EvalError> {
-    let expr = parse(src.trim())?;
-    check_names(&expr)?;
-    eval(&expr, host)
 }
 
 /// The expression host for `${...}`: property lookup in one table.
@@ -294,7 +254,7 @@ impl Expander<'_> {
                         table: t,
                         loc: here.clone(),
                     };
-                    let value = eval_expr(&src, &mut host)
+                    let value = safe_eval(&src, &mut host)
                         .map_err(|e| self.locate(e, &written, t, &here))?;
                     results.push(value);
                 }

@@ -21,10 +21,9 @@ use serde::de::{
 
 use super::error::ErrorKind;
 use super::expr::EvalError;
-use super::expr::builtins::Scope;
-use super::expr::eval::Host;
+use super::expr::host::{Host, Scope};
+use super::expr::safe::safe_eval;
 use super::expr::value::{Dict, Value};
-use super::text::eval_expr;
 
 /// Unit tags and their factors to SI base units.
 const UNITS: [(&str, f64); 6] = [
@@ -205,7 +204,7 @@ fn convert(v: &Yaml, path: &Path, depth: usize) -> Result<Value, ErrorKind> {
                     "could not determine a constructor for the tag '!{tag}'"
                 )));
             };
-            let value = eval_expr(text, &mut GlobalsOnly)
+            let value = safe_eval(text, &mut GlobalsOnly)
                 .map_err(|e| bad(format!("invalid expression '{text}' after !{tag}: {e}")))?;
             let x = match &value {
                 Value::Str(s) => super::expr::builtins::parse_float(s),

@@ -1,122 +1,13 @@
-//! Built-in names: Python builtins that xacro exposes, the `math` module and
-//! the pure functions of the `xacro` namespace.
+//! The built-in functions: Python builtins that xacro exposes and the pure functions of the
+//! `xacro` namespace (their names are in [`super::names`]), and [`call`], which calls any callable
+//! value.
 
 use std::rc::Rc;
 
-use super::eval::{Host, call};
-use super::methods::iterate;
+use super::host::Host;
+use super::methods::{call_method, iterate};
 use super::value::{Dict, Num, Value, py_cmp};
 use super::{EvalError, math};
-
-pub(crate) use super::methods::{call_method, get_attr, index, slice};
-
-/// Which set of global names an expression sees.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Scope {
-    /// `${...}` in xacro documents.
-    Xacro,
-    /// `$(eval ...)`, which sees the roslaunch substitution functions.
-    Substitution,
-}
-
-/// Builtins exposed both globally and under `python.`.
-const PY_BUILTINS: &[&str] = &[
-    "list",
-    "dict",
-    "map",
-    "len",
-    "str",
-    "float",
-    "int",
-    "bool",
-    "min",
-    "max",
-    "round",
-    "sorted",
-    "range",
-    "abs",
-    "sum",
-    "any",
-    "all",
-    "tuple",
-    "reversed",
-    "repr",
-    "zip",
-    "enumerate",
-];
-
-/// Functions of the `xacro.` namespace (the first three are also global).
-const XACRO_FUNCS: &[&str] = &[
-    "xacro.load_yaml",
-    "xacro.abs_filename",
-    "xacro.dotify",
-    "xacro.arg",
-    "xacro.message",
-    "xacro.warning",
-    "xacro.error",
-    "xacro.print_location",
-    "xacro.fatal",
-    "xacro.tokenize",
-];
-
-/// Functions visible only in `$(eval ...)`.
-const SUBST_FUNCS: &[&str] = &[
-    "subst.arg",
-    "subst.env",
-    "subst.optenv",
-    "subst.find",
-    "subst.dirname",
-];
-
-fn qualified(table: &[&'static str], prefix: &str, name: &str) -> Option<&'static str> {
-    table
-        .iter()
-        .copied()
-        .find(|q| q.strip_prefix(prefix) == Some(name))
-}
-
-/// Resolves a global (non-property) name.
-pub(crate) fn global(name: &str, scope: Scope) -> Option<Value> {
-    if let Some(v) = math::lookup(name) {
-        return Some(v);
-    }
-    match scope {
-        Scope::Xacro => match name {
-            "math" => Some(Value::Module("math")),
-            "xacro" => Some(Value::Module("xacro")),
-            "python" => Some(Value::Module("python")),
-            "load_yaml" | "abs_filename" | "dotify" => {
-                qualified(XACRO_FUNCS, "xacro.", name).map(Value::Func)
-            }
-            _ => PY_BUILTINS
-                .iter()
-                .find(|b| **b == name)
-                .map(|b| Value::Func(b)),
-        },
-        Scope::Substitution => match name {
-            "true" => Some(Value::Bool(true)),
-            "false" => Some(Value::Bool(false)),
-            "list" | "dict" | "map" | "str" | "float" | "int" => PY_BUILTINS
-                .iter()
-                .find(|b| **b == name)
-                .map(|b| Value::Func(b)),
-            _ => qualified(SUBST_FUNCS, "subst.", name).map(Value::Func),
-        },
-    }
-}
-
-/// Resolves `module.attr` for the built-in modules.
-pub(crate) fn module_attr(module: &str, attr: &str) -> Option<Value> {
-    match module {
-        "math" => math::lookup(attr),
-        "xacro" => qualified(XACRO_FUNCS, "xacro.", attr).map(Value::Func),
-        "python" => PY_BUILTINS
-            .iter()
-            .find(|b| **b == attr)
-            .map(|b| Value::Func(b)),
-        _ => None,
-    }
-}
 
 fn arity(name: &str, args: &[Value], min: usize, max: usize) -> Result<(), EvalError> {
     if args.len() < min || args.len() > max {
@@ -541,5 +432,27 @@ pub(crate) fn call_builtin(
         "dict" => make_dict(args, kwargs),
         "xacro.tokenize" => tokenize(args, kwargs),
         other => Err(unavailable(other)),
+    }
+}
+
+/// Calls a callable value.
+pub(crate) fn call(
+    callee: &Value,
+    args: &[Value],
+    kwargs: &[(String, Value)],
+    host: &mut dyn Host,
+) -> Result<Value, EvalError> {
+    match callee {
+        Value::Func(name) => {
+            if let Some(v) = host.call(name, args, kwargs)? {
+                return Ok(v);
+            }
+            call_builtin(name, args, kwargs, host)
+        }
+        Value::Method(recv, name) => call_method(recv, name, args, kwargs),
+        other => Err(EvalError::Type(format!(
+            "'{}' object is not callable",
+            other.type_name()
+        ))),
     }
 }

@@ -2,29 +2,13 @@
 
 use std::rc::Rc;
 
-use super::builtins::{self, Scope};
+use super::builtins::call;
+use super::host::Host;
+use super::methods::{self, get_attr, slice};
+use super::names::global;
 use super::parser::{CmpOp, Expr, UnOp};
 use super::value::{Dict, Value, py_cmp, py_eq};
 use super::{EvalError, ops};
-
-/// What the interpreter needs from its environment.
-pub(crate) trait Host {
-    /// Looks a name up in the property scopes; `Ok(None)` when undefined, so
-    /// that built-ins are tried next.
-    fn lookup(&mut self, name: &str) -> Result<Option<Value>, EvalError>;
-    /// Looks a name up inside a property namespace (`ns.name`).
-    fn namespace_get(&mut self, ns: usize, name: &str) -> Result<Option<Value>, EvalError>;
-    /// Calls a function that needs the environment (`xacro.load_yaml`, ...);
-    /// `Ok(None)` when `func` is not such a function.
-    fn call(
-        &mut self,
-        func: &'static str,
-        args: &[Value],
-        kwargs: &[(String, Value)],
-    ) -> Result<Option<Value>, EvalError>;
-    /// Which set of built-in names is visible.
-    fn scope(&self) -> Scope;
-}
 
 /// Evaluates `expr`.
 pub(crate) fn eval(expr: &Expr, host: &mut dyn Host) -> Result<Value, EvalError> {
@@ -82,12 +66,12 @@ pub(crate) fn eval(expr: &Expr, host: &mut dyn Host) -> Result<Value, EvalError>
         }
         Expr::Attr(target, name) => {
             let value = eval(target, host)?;
-            builtins::get_attr(&value, name, host)
+            get_attr(&value, name, host)
         }
         Expr::Index(target, index) => {
             let value = eval(target, host)?;
             let index = eval(index, host)?;
-            builtins::index(&value, &index)
+            methods::index(&value, &index)
         }
         Expr::Slice(target, parts) => {
             let value = eval(target, host)?;
@@ -100,7 +84,7 @@ pub(crate) fn eval(expr: &Expr, host: &mut dyn Host) -> Result<Value, EvalError>
                     }
                 }
             }
-            builtins::slice(&value, bounds)
+            slice(&value, bounds)
         }
         Expr::Call(func, args, kwargs) => {
             let callee = eval(func, host)?;
@@ -122,7 +106,7 @@ fn lookup(name: &str, host: &mut dyn Host) -> Result<Value, EvalError> {
     if let Some(v) = host.lookup(name)? {
         return Ok(v);
     }
-    builtins::global(name, host.scope()).ok_or_else(|| EvalError::Undefined(name.to_string()))
+    global(name, host.scope()).ok_or_else(|| EvalError::Undefined(name.to_string()))
 }
 
 fn check_hashable(key: &Value) -> Result<(), EvalError> {
@@ -132,28 +116,6 @@ fn check_hashable(key: &Value) -> Result<(), EvalError> {
             key.type_name()
         ))),
         _ => Ok(()),
-    }
-}
-
-/// Calls a callable value.
-pub(crate) fn call(
-    callee: &Value,
-    args: &[Value],
-    kwargs: &[(String, Value)],
-    host: &mut dyn Host,
-) -> Result<Value, EvalError> {
-    match callee {
-        Value::Func(name) => {
-            if let Some(v) = host.call(name, args, kwargs)? {
-                return Ok(v);
-            }
-            builtins::call_builtin(name, args, kwargs, host)
-        }
-        Value::Method(recv, name) => builtins::call_method(recv, name, args, kwargs),
-        other => Err(EvalError::Type(format!(
-            "'{}' object is not callable",
-            other.type_name()
-        ))),
     }
 }
 

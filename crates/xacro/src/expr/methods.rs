@@ -4,9 +4,9 @@
 use std::rc::Rc;
 
 use super::EvalError;
-use super::builtins::module_attr;
-use super::eval::Host;
 use super::format::str_format;
+use super::host::Host;
+use super::names::module_attr;
 use super::value::{Value, py_eq};
 
 const STR_METHODS: &[&str] = &[

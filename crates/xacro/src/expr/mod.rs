@@ -1,7 +1,7 @@
 //! The Python expression subset evaluated inside `${...}` and `$(eval ...)`.
 //!
 //! [`parser::parse`] builds an [`parser::Expr`] tree, [`eval::eval`] walks it
-//! against a [`eval::Host`] that resolves property names and the functions
+//! against a [`host::Host`] that resolves property names and the functions
 //! that need the environment (`xacro.load_yaml`, ...). Values follow Python's
 //! semantics: `int` vs `float`, true division, floor division and modulo
 //! rounding towards negative infinity, `str()` of floats as the shortest
@@ -11,11 +11,15 @@ pub(crate) mod ast;
 pub(crate) mod builtins;
 pub(crate) mod eval;
 pub(crate) mod format;
+pub(crate) mod host;
 pub(crate) mod lexer;
 pub(crate) mod math;
 pub(crate) mod methods;
+pub(crate) mod names;
 pub(crate) mod ops;
 pub(crate) mod parser;
+pub(crate) mod repr;
+pub(crate) mod safe;
 pub(crate) mod value;
 
 #[cfg(test)]

@@ -4,8 +4,8 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use super::EvalError;
-use super::builtins::Scope;
-use super::eval::{Host, eval};
+use super::eval::eval;
+use super::host::{Host, Scope};
 use super::parser::{BinOp, Expr, UnOp, parse};
 use super::value::Value;
 

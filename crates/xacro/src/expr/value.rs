@@ -5,7 +5,7 @@ use std::cmp::Ordering;
 use std::rc::Rc;
 
 use super::EvalError;
-use super::format::float_repr;
+use super::repr::float_repr;
 
 /// A Python-like dictionary that keeps insertion order.
 #[derive(Debug, Clone, Default)]
