@@ -24,6 +24,14 @@
 //! let urdf = expand_str(text, Path::new("robot.urdf.xacro"), &XacroOptions::default()).unwrap();
 //! assert!(urdf.contains(r#"<origin xyz="0 0 0.25"/>"#));
 //! ```
+//!
+//! The API: [`expand_str`] and [`expand_file`] give the URDF, [`expand_str_full`] and
+//! [`expand_file_full`] an [`Expansion`] with the warnings and the files read; [`XacroOptions`]
+//! holds the args, the package folders and whether the environment may be used (not by
+//! default); a [`XacroError`] is one line, `FILE:LINE: MESSAGE`, with its [`ErrorKind`];
+//! [`looks_like_xacro`] tells xacro from plain URDF; [`package_name`] and [`find_package`] say how
+//! `$(find)` resolves. What is supported and refused, and how the output compares with Python
+//! xacro's: the crate's README.
 
 mod detect;
 mod directives;
@@ -168,12 +176,31 @@ pub fn expand_file(path: &Path, options: &XacroOptions) -> Result<String, XacroE
 }
 
 /// The name in `dir/package.xml`, if that file exists and names its package.
+///
+/// # Example
+/// ```
+/// # use std::path::Path;
+/// let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/xacro/ur_description");
+/// assert_eq!(chainacc_xacro::package_name(&dir).as_deref(), Some("ur_description"));
+/// assert_eq!(chainacc_xacro::package_name(Path::new("/nonexistent")), None);
+/// ```
 pub fn package_name(dir: &Path) -> Option<String> {
     find::package_xml_name(dir)
 }
 
 /// Resolves `$(find name)` with the given options (explicit package paths,
 /// then, if enabled, `ROS_PACKAGE_PATH` and `AMENT_PREFIX_PATH`).
+///
+/// # Example
+/// ```
+/// use chainacc_xacro::{XacroOptions, find_package};
+/// let options = XacroOptions::default().package("ur_description", "/opt/ur_description");
+/// assert_eq!(
+///     find_package("ur_description", &options),
+///     Some("/opt/ur_description".into())
+/// );
+/// assert_eq!(find_package("franka_description", &options), None);
+/// ```
 pub fn find_package(name: &str, options: &XacroOptions) -> Option<PathBuf> {
     find::PackageResolver::new(options).find(name)
 }
