@@ -28,6 +28,7 @@ mod fuzz_config;
 mod fuzz_urdf;
 mod geometric_errors;
 mod golden;
+mod guide;
 mod init;
 mod integrity;
 mod json_schema;
