@@ -7,8 +7,8 @@
 //! every leaf link, and `chainacc init FILE > cfg.yaml` then `chainacc analyze cfg.yaml --out ..`.
 //! Every outcome must be the table's: a leaf that the table does not list must load, a listed one
 //! must be refused with the listed reason, and every reason of a refusal must be one that the
-//! README's "What chainacc refuses, and why" explains. Every error is one line, and nothing
-//! panics.
+//! guide's chapter "What chainacc refuses, and why" (`docs/src/refuses.md`) explains. Every error
+//! is one line, and nothing panics.
 //!
 //! Every chain that loads is then checked through the library: where a Pinocchio reference
 //! (`tests/data/reference/pinocchio/`) was computed on the same robot (the same text, or the
@@ -17,7 +17,7 @@
 //! at five configurations within the limits.
 //!
 //! `CHAINACC_CORPUS_RECORD=1 cargo test --release --test corpus` rewrites the table from what
-//! happens now (then review the diff: a new refusal needs a line in the README's list).
+//! happens now (then review the diff: a new refusal needs a line in that chapter).
 
 use chainacc::urdf::{self, ChainSpec};
 use chainacc::{Chain, fk};
@@ -425,7 +425,7 @@ fn corpus_matches_the_table() {
     for e in expected.iter().filter(|e| e.outcome == "refused") {
         if !readme.contains(&e.detail) {
             problems.push(format!(
-                "the README's refusals do not explain '{}' ({})",
+                "the guide's refusals (docs/src/refuses.md) do not explain '{}' ({})",
                 e.detail,
                 e.text()
             ));

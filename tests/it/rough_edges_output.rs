@@ -320,11 +320,12 @@ fn item11g_families_of_solutions() {
     assert_eq!(j["family_dimension"], 1, "{j}");
 }
 
-/// Item 11 (h, i): the README's numbers are the program's: the near-singular threshold is 0.28
-/// deg (4.9e-3 rad) from the stretched R-R-R, and the certified table is printed whole.
+/// Item 11 (h, i): the guide's numbers (its R-R-R chapter) are the program's: the near-singular
+/// threshold is 0.28 deg (4.9e-3 rad) from the stretched R-R-R, and the certified table is
+/// printed whole.
 #[test]
 fn item11hi_readme_numbers_and_tables() {
-    let readme = std::fs::read_to_string(repo("README.md")).unwrap();
+    let readme = std::fs::read_to_string(repo("docs/src/paper-rrr.md")).unwrap();
     let words = readme.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(words.contains("within 0.28 deg (4.9e-3 rad) of the stretched arm"));
     let stretched = -(0.4f64).atan2(0.6);
@@ -345,7 +346,7 @@ fn item11hi_readme_numbers_and_tables() {
     };
     assert!(k(4.8e-3) > 1000.0 && k(4.9e-3) < 1000.0);
     assert!((0.277..0.283).contains(&4.86e-3f64.to_degrees()));
-    // The certified table of the README is the command's, every row.
+    // The certified table of the guide is the command's, every row.
     let out = run_ok(chainacc().current_dir(root()).args([
         "tolerance",
         "robots/rrr.urdf",

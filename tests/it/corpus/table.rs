@@ -175,13 +175,8 @@ pub fn record(observed: &BTreeMap<String, Vec<Line>>) {
     eprintln!("recorded {}", table_path().display());
 }
 
-/// The README's section "What chainacc refuses, and why".
+/// The guide's chapter "What chainacc refuses, and why" (`docs/src/refuses.md`).
 pub fn readme_refusals() -> String {
-    let readme = std::fs::read_to_string(repo("README.md")).unwrap();
-    let start = readme
-        .find("## What chainacc refuses, and why")
-        .expect("README section \"What chainacc refuses, and why\"");
-    let rest = &readme[start..];
-    let end = rest[3..].find("\n## ").map_or(rest.len(), |i| i + 3);
-    rest[..end].to_string()
+    std::fs::read_to_string(repo("docs/src/refuses.md"))
+        .expect("the guide's chapter \"What chainacc refuses, and why\" (docs/src/refuses.md)")
 }
