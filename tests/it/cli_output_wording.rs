@@ -319,11 +319,11 @@ fn families_of_solutions_are_summarised() {
     assert_eq!(j["family_dimension"], 1, "{j}");
 }
 
-/// The README's numbers are the program's: the near-singular threshold is 0.28
-/// deg (4.9e-3 rad) from the stretched R-R-R, and the certified table is printed whole.
+/// The guide's numbers (its R-R-R chapter) are the program's: the near-singular threshold is
+/// 0.28 deg (4.9e-3 rad) from the stretched R-R-R, and the certified table is printed whole.
 #[test]
 fn the_documented_threshold_and_the_certified_table() {
-    let readme = std::fs::read_to_string(repo("README.md")).unwrap();
+    let readme = std::fs::read_to_string(repo("docs/src/paper-rrr.md")).unwrap();
     let words = readme.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(words.contains("within 0.28 deg (4.9e-3 rad) of the stretched arm"));
     let stretched = -(0.4f64).atan2(0.6);
@@ -344,7 +344,7 @@ fn the_documented_threshold_and_the_certified_table() {
     };
     assert!(k(4.8e-3) > 1000.0 && k(4.9e-3) < 1000.0);
     assert!((0.277..0.283).contains(&4.86e-3f64.to_degrees()));
-    // The certified table of the README is the command's, every row.
+    // The certified table of the guide is the command's, every row.
     let out = run_ok(chainacc().current_dir(root()).args([
         "tolerance",
         "robots/rrr.urdf",
