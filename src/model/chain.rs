@@ -274,7 +274,12 @@ impl Chain {
             links,
             kernel: None,
         };
-        chain.kernel = Kernel::new(&chain);
+        chain.kernel = Kernel::new(
+            &chain.motions,
+            chain.dof(),
+            &(chain.tip_offset * chain.tool),
+            chain.has_mimic(),
+        );
         Ok(chain)
     }
 

@@ -10,8 +10,7 @@
 //! are exactly 0 or 1), so that a specialised product skips only terms that are exact zeros.
 //! [`crate::kinematics::fused`] evaluates it.
 
-use crate::model::chain::Chain;
-use crate::model::joint::JointKind;
+use crate::model::joint::{JointKind, Motion};
 use crate::model::screw::Pose;
 use nalgebra::Matrix3;
 
@@ -110,7 +109,7 @@ pub struct JointKernel {
     pub own: bool,
 }
 
-/// A chain compiled for the fused kernels; built by [`Chain`] when it is assembled.
+/// A chain compiled for the fused kernels; built by [`crate::Chain`] when it is assembled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Kernel {
     /// The motions, base to tip.
@@ -126,14 +125,15 @@ pub struct Kernel {
 }
 
 impl Kernel {
-    /// The kernel of `chain`, or `None` when it has more than [`MAX_COORDINATES`] coordinates.
-    pub fn new(chain: &Chain) -> Option<Self> {
-        let dof = chain.dof();
+    /// The kernel of a chain of `dof` coordinates with the motions `motions` (base to tip) and
+    /// the tip frame `tip` (`tip_offset * tool`, in the last joint's frame); `mimic` when some
+    /// motion is not its own coordinate ([`crate::Chain::has_mimic`]). `None` when there are more
+    /// than [`MAX_COORDINATES`] coordinates.
+    pub fn new(motions: &[Motion], dof: usize, tip: &Pose, mimic: bool) -> Option<Self> {
         if dof > MAX_COORDINATES {
             return None;
         }
-        let joints = chain
-            .motions()
+        let joints = motions
             .iter()
             .map(|m| {
                 let j = &m.joint;
@@ -165,14 +165,13 @@ impl Kernel {
                 }
             })
             .collect();
-        let tip: Pose = chain.tip_offset() * chain.tool();
         let t = tip.translation.vector;
         Some(Self {
             joints,
             tip_rotation: OriginRotation::of(tip.rotation.matrix()),
             tip_translation: [t.x, t.y, t.z],
             dof,
-            mimic: chain.has_mimic(),
+            mimic,
         })
     }
 }
