@@ -11,7 +11,7 @@
 //! `<parent>` and a `<child>` with a link, numbers (a word that is not a number, which urdf-rs
 //! would skip, and the count of an `xyz`, `rpy` or `quat_xyzw`), and at most one of each element.
 
-use super::xml::{line_at, line_of};
+use super::xml::{line_at, line_of, one_line};
 use crate::error::{Error, Result};
 use roxmltree::{Document, Node};
 use std::fmt::Write as _;
@@ -137,7 +137,7 @@ impl Check<'_> {
 
     /// `file:line: <tag attr="value">: what`, at the line of the attribute's value.
     fn attr_error(&self, node: Node, a: &roxmltree::Attribute, what: &str) -> Error {
-        let mut value = super::parse::one_line(a.value());
+        let mut value = one_line(a.value());
         if value.chars().count() > 60 {
             value = value.chars().take(57).collect::<String>() + "...";
         }

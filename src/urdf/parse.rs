@@ -6,7 +6,7 @@
 //! the line of the element at fault.
 
 use super::minimal;
-use super::xml::{self, XmlError};
+use super::xml::{self, XmlError, one_line};
 use crate::error::{Error, Result};
 use roxmltree::{Document, Node};
 
@@ -170,11 +170,6 @@ fn xacro_error(origin: &str, line: Option<usize>) -> Error {
              and give chainacc the .urdf"
         ),
     }
-}
-
-/// The text with every run of whitespace as one space.
-pub(super) fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 #[cfg(test)]

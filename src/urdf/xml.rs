@@ -110,6 +110,11 @@ pub(super) fn element_line(doc: &Document, tag: &str, name: &str) -> Option<usiz
         .map(line_of)
 }
 
+/// The text with every run of whitespace as one space.
+pub(super) fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
