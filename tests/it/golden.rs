@@ -7,8 +7,10 @@
 //! (in text, CSV and JSON alike) to a relative [`REL_TOL`] = 1e-12, with an absolute floor of
 //! [`ABS_FLOOR`] = 1e-12 for values near zero (rounding noise of quantities that cancel, such
 //! as a residual or a difference of two torques); everything else exactly, character for
-//! character. So the numerics may improve in the last bits (a faster recursion, another order
-//! of summation) without re-recording, while any real change of a printed number fails
+//! character, except that a run of spaces matches a run of any length (a table's columns are
+//! as wide as their widest number, and a value at rounding noise, `-2.2204e-16` for `0.0000`,
+//! is printed wider). So the numerics may improve in the last bits (a faster recursion, another
+//! order of summation) without re-recording, while any real change of a printed number fails
 //! ([`the_comparison_fails_on_a_relative_change_of_1e_10`] keeps that true).
 //!
 //! JSON may gain keys (new results), but every recorded key keeps its value.
@@ -105,8 +107,23 @@ fn pieces(s: &str) -> Vec<Piece<'_>> {
     out
 }
 
-/// Where the new text `a` differs from the recorded `g`: the first line whose text differs, or
-/// one of whose numbers is not [`same_number`]; `None` when they agree.
+/// Whether two pieces of text between numbers agree: the same characters, a run of spaces
+/// matching a run of any length (but not none).
+fn same_text(g: &str, a: &str) -> bool {
+    let squeeze = |s: &str| {
+        let mut out = String::with_capacity(s.len());
+        for c in s.chars() {
+            if !(c == ' ' && out.ends_with(' ')) {
+                out.push(c);
+            }
+        }
+        out
+    };
+    g == a || squeeze(g) == squeeze(a)
+}
+
+/// Where the new text `a` differs from the recorded `g`: the first line whose text differs
+/// ([`same_text`]), or one of whose numbers is not [`same_number`]; `None` when they agree.
 fn text_difference(g: &str, a: &str) -> Option<String> {
     let (gl, al): (Vec<&str>, Vec<&str>) = (g.split('\n').collect(), a.split('\n').collect());
     for (k, (x, y)) in gl.iter().zip(&al).enumerate() {
@@ -114,7 +131,7 @@ fn text_difference(g: &str, a: &str) -> Option<String> {
         let agree = px.len() == py.len()
             && px.iter().zip(&py).all(|(p, q)| match (p, q) {
                 (Piece::Number(_, u), Piece::Number(_, v)) => same_number(*u, *v),
-                (Piece::Text(u), Piece::Text(v)) => u == v,
+                (Piece::Text(u), Piece::Text(v)) => same_text(u, v),
                 _ => false,
             });
         if !agree {
@@ -278,6 +295,14 @@ fn numbers_are_cut_out_of_words_and_text() {
     assert!(!same_number(1.0, 1.0 + 1e-11));
     assert!(same_number(3e-13, -4e-13));
     assert!(!same_number(0.0, 2e-12));
+    assert!(same_text("  joint  tau ", " joint        tau  "));
+    assert!(!same_text("joint tau", "jointtau"));
+    assert!(!same_text("joint tau", "joint tau:"));
+    assert_eq!(
+        text_difference("  q   0.0000  N m\n", "  q  -2.2204e-16  N m\n"),
+        None
+    );
+    assert!(text_difference("  q   0.0000  N m\n", "  q   0.0001  N m\n").is_some());
 }
 
 /// Runs a command from the repository root and checks its stdout, stderr and exit code.
