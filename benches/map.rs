@@ -113,13 +113,6 @@ fn rnea(c: &mut Criterion) {
             dynamics::rnea(&model, &mut ws, black_box(ur5.q(i)), &qd, &qdd)[0]
         })
     });
-    // The base-frame recursion the local one replaced (the reference of the tests).
-    c.bench_function("rnea_base_frame/ur5", |b| {
-        b.iter(|| {
-            i = (i + 1) & (common::CONFIGS - 1);
-            dynamics::rnea_base_frame(&model, &mut ws, black_box(ur5.q(i)), &qd, &qdd)[0]
-        })
-    });
 }
 
 criterion_group! {

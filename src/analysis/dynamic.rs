@@ -129,7 +129,7 @@ pub fn state_torques(
     ws: &mut Workspace,
     state: [&[f64]; 3],
 ) -> Result<StateTorques> {
-    let tau = crate::dynamics::rnea_base_frame(&d.model, ws, state[0], state[1], state[2]).to_vec();
+    let tau = crate::dynamics::rnea(&d.model, ws, state[0], state[1], state[2]).to_vec();
     let Some(e) = &d.errors else {
         return Ok(StateTorques {
             tau,

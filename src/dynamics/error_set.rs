@@ -221,10 +221,10 @@ pub fn torque_errors(
             .map(|u| u.si()),
     );
     let [q, qd, qdd] = state;
-    let nominal = super::rnea_base_frame(model, ws, q, qd, qdd).to_vec();
+    let nominal = super::rnea(model, ws, q, qd, qdd).to_vec();
     let actual = errors.actual_model(chain, model)?;
     let mut wa = Workspace::new(&actual);
-    let exact = super::rnea_base_frame(&actual, &mut wa, q, qd, qdd)
+    let exact = super::rnea(&actual, &mut wa, q, qd, qdd)
         .iter()
         .zip(&nominal)
         .map(|(a, b)| a - b)

@@ -198,8 +198,8 @@ fn parameter_twists(
 }
 
 /// The tangent of the Newton-Euler pass along one parameter whose factors move the chain by the
-/// twists `zetas` (`(slot, zeta)`, chain order), at the state of the last [`super::rnea`] in
-/// `ws`: `dtau` per coordinate, added into `out`.
+/// twists `zetas` (`(slot, zeta)`, chain order), at the base-frame state of the last
+/// [`super::rnea::linearisation_state`] in `ws`: `dtau` per coordinate, added into `out`.
 fn tangent_pass(
     model: &Model,
     ws: &Workspace,
@@ -262,7 +262,7 @@ pub fn torque_sensitivity(
     state: [&[f64]; 3],
 ) -> DMatrix<f64> {
     let [q, qd, qdd] = state;
-    super::rnea_base_frame(model, ws, q, qd, qdd);
+    super::rnea::linearisation_state(model, ws, q, qd, qdd);
     let mut ews = ErrorWorkspace::new(em);
     ews.update(em.chain(), q);
     let twists = parameter_twists(em, &ews, set);

@@ -231,7 +231,7 @@ pub fn acceleration_errors(
 ) -> Result<AccelerationErrors> {
     let [q, qd, qdd] = state;
     let linear = torque_errors(chain, model, ws, state, errors)?.linear;
-    let tau = super::rnea_base_frame(model, ws, q, qd, qdd).to_vec();
+    let tau = super::rnea(model, ws, q, qd, qdd).to_vec();
     let mut rhs: Vec<f64> = linear.iter().map(|t| -t).collect();
     super::mass_matrix(model, ws, q);
     ws.factor.copy_from(&ws.mass);

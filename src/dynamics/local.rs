@@ -1,11 +1,12 @@
-//! The recursive Newton-Euler algorithm in the bodies' own frames, specialised per joint: the fast
-//! evaluation of [`super::rnea::rnea`] for chains of at most [`MAX_LOCAL_MOTIONS`] motions.
+//! The recursive Newton-Euler algorithm in the bodies' own frames, specialised per joint: the
+//! one evaluation of the inverse dynamics behind [`super::rnea`], [`super::gravity_torque`] and
+//! [`super::velocity_torque`], for every chain and every geometry.
 //!
 //! # What is computed
-//! The same torques `tau = M(q) q'' + c(q, q') + g(q)` as the base-frame recursion of
-//! [`super::rnea`], evaluated as Pinocchio evaluates its `rnea`: every twist, acceleration and
-//! wrench of body `i` is expressed in body `i`'s frame (the joint frame, [`super::model`]), and the
-//! frames are related by the joint placement `X_i = (R_i, p_i)`, body `i` in body `i-1`:
+//! The torques `tau = M(q) q'' + c(q, q') + g(q)` (Modern Robotics section 8.3, Featherstone's
+//! RNEA), evaluated as Pinocchio evaluates its `rnea`: every twist, acceleration and wrench of
+//! body `i` is expressed in body `i`'s frame (the joint frame, [`super::model`]), and the frames
+//! are related by the joint placement `X_i = (R_i, p_i)`, body `i` in body `i-1`:
 //!
 //! ```text
 //!   forward:   V_i = X_i^-1 V_{i-1} + S_i th'_i
@@ -17,78 +18,191 @@
 //! with `X^-1 (w, v) = (R^T w, R^T (v + w x p))` and `X (n, f) = (R n + p x R f, R f)`, twists
 //! and wrenches angular first as in [`super::spatial`]. In its joint frame a joint's motion
 //! subspace `S_i` is sparse: a revolute joint about a unit axis `e_k` of its frame has
-//! `S = (+-e_k, 0)`, so `S th'`, `S . F` and the products with it cost a few multiplications. The
-//! placement is the URDF origin (folded by [`crate::model::kernel::Kernel`]) times the joint's own
-//! motion: no 6 x 6 matrix is ever formed, and the per-body state lives in stack arrays.
+//! `S = (+-e_k, 0)`, so `S th'`, `S . F` and the products with it cost a few multiplications.
+//!
+//! # The placements
+//! In product-of-exponentials form `T_i(q) = exp([S_1] th_1) ... exp([S_i] th_i) M_i =
+//! T_{i-1}(q) O_i exp([B_i] th_i)` with the fixed origin `O_i = M_{i-1}^-1 M_i` and the body-frame
+//! screw `B_i = Ad_{M_i^-1} S_i`. For a model built from a chain with a
+//! [`crate::model::kernel::Kernel`] the origin is the folded URDF origin and `B_i` the URDF axis,
+//! their structure detected exactly ([`LocalChain::from_kernel`]); for any other model (a long
+//! chain, a geometry changed by geometric errors, [`super::Model::with_geometry`]) both come from
+//! the screws and homes ([`LocalChain::from_screws`]), and a revolute `B_i` may then have a
+//! linear part (its axis off the frame origin): `exp([B] th) = (Rot(a, th), (1 - Rot(a, th))
+//! (a x v) + a (a . v) th)`. No 6 x 6 matrix is ever formed.
 //!
 //! # Accuracy
-//! Equal to the base-frame recursion to rounding (about 1e-13 N m on the bundled arms); the tests
-//! hold it to 1e-12 on the UR5, the Panda, the PUMA 560, the R-R-R and random-axis chains.
+//! Equal to the base-frame recursion of the tests (`tests/it/common/rnea.rs`) to rounding (about
+//! 1e-13 N m on the bundled arms); `tests/it/dynamics_local.rs` holds it to 1e-12 on the UR5, the
+//! Panda, the PUMA 560, the R-R-R, random-axis chains, long chains and changed geometries, and
+//! the Pinocchio references to theirs.
 
-use super::model::Model;
+use super::spatial::SpatialInertia;
 use crate::kinematics::lanes::sin_cos;
 use crate::model::kernel::{JointMotion, Kernel, OriginRotation};
-
-/// The most motions the local recursion handles (stack storage); longer chains use the
-/// base-frame one.
-pub const MAX_LOCAL_MOTIONS: usize = 8;
+use crate::model::screw::{Pose, Screw};
+use nalgebra::Vector3;
 
 type V3 = [f64; 3];
+
+/// How a joint moves in its own frame: [`JointMotion`], and a revolute screw whose axis misses
+/// the frame origin (a changed geometry).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Motion {
+    /// As in [`JointMotion`].
+    RevoluteUnit { axis: usize, sign: f64 },
+    /// As in [`JointMotion`].
+    RevoluteGeneral { a: V3 },
+    /// Rotation about the unit axis `a` with the body-frame screw `(a, v)`.
+    RevoluteScrew { a: V3, v: V3 },
+    /// As in [`JointMotion`].
+    PrismaticUnit { axis: usize, sign: f64 },
+    /// As in [`JointMotion`].
+    PrismaticGeneral { a: V3 },
+}
+
+impl From<JointMotion> for Motion {
+    fn from(m: JointMotion) -> Self {
+        match m {
+            JointMotion::RevoluteUnit { axis, sign } => Motion::RevoluteUnit { axis, sign },
+            JointMotion::RevoluteGeneral { a } => Motion::RevoluteGeneral { a },
+            JointMotion::PrismaticUnit { axis, sign } => Motion::PrismaticUnit { axis, sign },
+            JointMotion::PrismaticGeneral { a } => Motion::PrismaticGeneral { a },
+        }
+    }
+}
 
 /// One motion of the local recursion: its fixed origin in the previous body's frame and its
 /// joint's motion in its own frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct LocalJoint {
+struct LocalJoint {
     /// The origin's rotation, columns.
     rotation: [V3; 3],
     /// `true` when the rotation is exactly the identity.
     identity: bool,
     /// The origin's translation (m).
     translation: V3,
-    motion: JointMotion,
+    motion: Motion,
     coordinate: usize,
     multiplier: f64,
     offset: f64,
 }
 
-/// The chain's motions compiled for the local recursion.
+/// The chain's motions compiled for the local recursion, with the bodies' spatial inertias
+/// (about their frames' origins, body axes).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct LocalChain {
     joints: Vec<LocalJoint>,
+    inertias: Vec<SpatialInertia>,
+}
+
+/// The columns of an origin rotation.
+fn columns(r: OriginRotation) -> [V3; 3] {
+    match r {
+        OriginRotation::Identity => IDENTITY,
+        OriginRotation::About { axis, cos, sin } => {
+            let mut m = IDENTITY;
+            turn(&mut m, axis, cos, sin);
+            m
+        }
+        OriginRotation::General(g) => g,
+    }
 }
 
 impl LocalChain {
-    /// The local chain of `kernel`, or `None` when it has more than [`MAX_LOCAL_MOTIONS`]
-    /// motions.
-    pub fn new(kernel: &Kernel) -> Option<Self> {
-        if kernel.joints.len() > MAX_LOCAL_MOTIONS {
-            return None;
-        }
+    /// The local chain of `kernel` (the placements as the URDF gives them) with the body
+    /// inertias `inertias` (one per motion).
+    pub(crate) fn from_kernel(kernel: &Kernel, inertias: Vec<SpatialInertia>) -> Self {
         let joints = kernel
             .joints
             .iter()
-            .map(|j| {
-                let rotation = match j.rotation {
-                    OriginRotation::Identity => IDENTITY,
-                    OriginRotation::About { axis, cos, sin } => {
-                        let mut r = IDENTITY;
-                        turn(&mut r, axis, cos, sin);
-                        r
+            .map(|j| LocalJoint {
+                rotation: columns(j.rotation),
+                identity: j.rotation == OriginRotation::Identity,
+                translation: j.translation,
+                motion: j.motion.into(),
+                coordinate: j.coordinate,
+                multiplier: j.multiplier,
+                offset: j.offset,
+            })
+            .collect();
+        Self { joints, inertias }
+    }
+
+    /// The local chain of the space-frame screws `screws` and the body frames at home `homes`
+    /// (one per motion): origins `O_i = M_{i-1}^-1 M_i`, body screws `B_i = Ad_{M_i^-1} S_i`
+    /// (see the module documentation); `drives[i]` = (coordinate, multiplier, offset).
+    pub(crate) fn from_screws(
+        screws: &[Screw],
+        homes: &[Pose],
+        drives: impl Iterator<Item = (usize, f64, f64)>,
+        inertias: Vec<SpatialInertia>,
+    ) -> Self {
+        let mut previous = Pose::identity();
+        let v3 = |x: &Vector3<f64>| [x.x, x.y, x.z];
+        let joints = screws
+            .iter()
+            .zip(homes)
+            .zip(drives)
+            .map(|((s, m), (coordinate, multiplier, offset))| {
+                let origin = previous.inverse() * m;
+                previous = *m;
+                let b = s.transformed(&m.inverse());
+                let motion = if b.w.norm_squared() == 0.0 {
+                    Motion::PrismaticGeneral { a: v3(&b.v) }
+                } else {
+                    Motion::RevoluteScrew {
+                        a: v3(&b.w),
+                        v: v3(&b.v),
                     }
-                    OriginRotation::General(g) => g,
                 };
+                let rotation = OriginRotation::of(origin.rotation.matrix());
                 LocalJoint {
-                    rotation,
-                    identity: j.rotation == OriginRotation::Identity,
-                    translation: j.translation,
-                    motion: j.motion,
-                    coordinate: j.coordinate,
-                    multiplier: j.multiplier,
-                    offset: j.offset,
+                    rotation: columns(rotation),
+                    identity: rotation == OriginRotation::Identity,
+                    translation: v3(&origin.translation.vector),
+                    motion,
+                    coordinate,
+                    multiplier,
+                    offset,
                 }
             })
             .collect();
-        Some(Self { joints })
+        Self { joints, inertias }
+    }
+
+    /// The same chain with the body inertias `inertias` (one per motion).
+    pub(crate) fn with_inertias(&self, inertias: Vec<SpatialInertia>) -> Self {
+        Self {
+            joints: self.joints.clone(),
+            inertias,
+        }
+    }
+}
+
+/// The per-motion buffers of the recursion, sized once per model (in the dynamics
+/// [`super::Workspace`]).
+#[derive(Debug, Clone)]
+pub(crate) struct LocalScratch {
+    /// `(th, sin th, cos th, th', th'')` of every motion.
+    values: Vec<(f64, f64, f64, f64, f64)>,
+    /// The placements' rotations.
+    rotations: Vec<Rotation>,
+    /// The placements' translations (m).
+    positions: Vec<V3>,
+    /// The net wrench on every body, its frame.
+    forces: Vec<[V3; 2]>,
+}
+
+impl LocalScratch {
+    /// Buffers for `motions` motions.
+    pub(crate) fn new(motions: usize) -> Self {
+        Self {
+            values: vec![(0.0, 0.0, 1.0, 0.0, 0.0); motions],
+            rotations: vec![Rotation::Matrix(IDENTITY); motions],
+            positions: vec![[0.0; 3]; motions],
+            forces: vec![[[0.0; 3]; 2]; motions],
+        }
     }
 }
 
@@ -267,63 +381,79 @@ fn entry(x: V3, axis: usize) -> f64 {
 }
 
 /// The inverse dynamics by the local recursion into `tau` (one entry per coordinate, zeroed
-/// here): see the module documentation. `q`, `qd`, `qdd` one value per coordinate (rad, rad/s,
-/// rad/s^2; m for prismatic joints), lengths not checked.
+/// here): see the module documentation. `gravity` the gravity vector (m/s^2, base frame; zero
+/// for the velocity terms alone), `q`, `qd`, `qdd` one value per coordinate (rad, rad/s,
+/// rad/s^2; m for prismatic joints), lengths not checked; `scratch` sized for the chain.
 #[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn rnea_local(
-    model: &Model,
     chain: &LocalChain,
+    gravity: Vector3<f64>,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
     tau: &mut [f64],
+    scratch: &mut LocalScratch,
 ) {
-    const N: usize = MAX_LOCAL_MOTIONS;
+    let n = chain.joints.len();
+    let joints = &chain.joints[..n];
+    let inertias = &chain.inertias[..n];
+    let values = &mut scratch.values[..n];
+    let rot = &mut scratch.rotations[..n];
+    let pos = &mut scratch.positions[..n];
+    let force = &mut scratch.forces[..n];
     // The joint values and their sines first: independent of the recursion, they run in
     // parallel instead of lengthening its chain of products.
-    let mut values = [(0.0, 0.0, 1.0, 0.0, 0.0); N];
-    for (x, j) in values.iter_mut().zip(&chain.joints) {
+    for (x, j) in values.iter_mut().zip(joints) {
         let (m, c) = (j.multiplier, j.coordinate);
         let th = m * q[c] + j.offset;
         let (s, co) = match j.motion {
-            JointMotion::RevoluteUnit { .. } | JointMotion::RevoluteGeneral { .. } => sin_cos(th),
-            _ => (0.0, 1.0),
+            Motion::PrismaticUnit { .. } | Motion::PrismaticGeneral { .. } => (0.0, 1.0),
+            _ => sin_cos(th),
         };
         *x = (th, s, co, m * qd[c], m * qdd[c]);
     }
-    let mut rot = [Rotation::Matrix(IDENTITY); N];
-    let mut pos = [[0.0; 3]; N];
-    let mut force = [[[0.0; 3]; 2]; N];
     // Twist (w, v) and acceleration (dw, dv) of the previous body, its own frame.
     let (mut w, mut v) = ([0.0; 3], [0.0; 3]);
-    let g = model.gravity();
-    let (mut dw, mut dv) = ([0.0; 3], [-g.x, -g.y, -g.z]);
-    let bodies = model.bodies();
-    for (i, j) in chain.joints.iter().enumerate() {
+    let (mut dw, mut dv) = ([0.0; 3], [-gravity.x, -gravity.y, -gravity.z]);
+    for (i, j) in joints.iter().enumerate() {
         let (th, s, co, thd, thdd) = values[i];
         // The placement X_i = (R, p): origin times the joint's motion.
         let mut p = j.translation;
         let r = match j.motion {
-            JointMotion::RevoluteUnit { axis, sign } if j.identity => Rotation::Turn {
+            Motion::RevoluteUnit { axis, sign } if j.identity => Rotation::Turn {
                 axis,
                 c: co,
                 s: s * sign,
             },
-            JointMotion::RevoluteUnit { axis, sign } => {
+            Motion::RevoluteUnit { axis, sign } => {
                 let mut r = j.rotation;
                 turn(&mut r, axis, co, s * sign);
                 Rotation::Matrix(r)
             }
-            JointMotion::RevoluteGeneral { a } => {
+            Motion::RevoluteGeneral { a } => {
                 let mut r = j.rotation;
                 turn_about(&mut r, a, co, s);
                 Rotation::Matrix(r)
             }
-            JointMotion::PrismaticUnit { axis, sign } => {
+            Motion::RevoluteScrew { a, v } => {
+                // exp([B] th) moves the origin by (1 - Rot) u + a (a . v) th, u = a x v
+                // (Rot u = u cos + (a x u) sin, as a . u = 0).
+                let u = cross(a, v);
+                let moved = add(
+                    add(scale(u, 1.0 - co), scale(cross(a, u), -s)),
+                    scale(a, dot(a, v) * th),
+                );
+                p = add(p, rotate(&j.rotation, moved));
+                let mut r = j.rotation;
+                turn_about(&mut r, a, co, s);
+                Rotation::Matrix(r)
+            }
+            Motion::PrismaticUnit { axis, sign } => {
                 p = add(p, scale(j.rotation[axis], sign * th));
                 Rotation::Matrix(j.rotation)
             }
-            JointMotion::PrismaticGeneral { a } => {
+            Motion::PrismaticGeneral { a } => {
                 p = add(p, scale(rotate(&j.rotation, a), th));
                 Rotation::Matrix(j.rotation)
             }
@@ -335,7 +465,7 @@ pub(crate) fn rnea_local(
         let dvi = r.apply_back(add(dv, cross(dw, p)));
         // Plus the joint's own motion S th', S th'' and V_i x S th'.
         (w, v, dw, dv) = match j.motion {
-            JointMotion::RevoluteUnit { axis, sign } => {
+            Motion::RevoluteUnit { axis, sign } => {
                 let (sd, sdd) = (sign * thd, sign * thdd);
                 // V x (e sd, 0) = (w x e sd, v x e sd); w x e = w_i x e (e x e = 0).
                 let own = |k: usize| {
@@ -352,13 +482,21 @@ pub(crate) fn rnea_local(
                     _ => own(2),
                 }
             }
-            JointMotion::RevoluteGeneral { a } => {
+            Motion::RevoluteGeneral { a } => {
                 let e = scale(a, thd);
                 let w = add(wi, e);
                 let dw = add(add(dwi, scale(a, thdd)), cross(wi, e));
                 (w, vi, dw, add(dvi, cross(vi, e)))
             }
-            JointMotion::PrismaticUnit { axis, sign } => {
+            Motion::RevoluteScrew { a, v } => {
+                // V x (S th') = (w x a th', w x v th' + v_i x a th').
+                let (e, f) = (scale(a, thd), scale(v, thd));
+                let w = add(wi, e);
+                let dw = add(add(dwi, scale(a, thdd)), cross(wi, e));
+                let dv = add(add(dvi, scale(v, thdd)), add(cross(wi, f), cross(vi, e)));
+                (w, add(vi, f), dw, dv)
+            }
+            Motion::PrismaticUnit { axis, sign } => {
                 let (sd, sdd) = (sign * thd, sign * thdd);
                 let own = |k: usize| {
                     (
@@ -374,27 +512,28 @@ pub(crate) fn rnea_local(
                     _ => own(2),
                 }
             }
-            JointMotion::PrismaticGeneral { a } => {
+            Motion::PrismaticGeneral { a } => {
                 let e = scale(a, thd);
                 let dv = add(add(dvi, scale(a, thdd)), cross(wi, e));
                 (wi, add(vi, e), dwi, dv)
             }
         };
-        force[i] = body_force(&bodies[i].inertia, w, v, dw, dv);
+        force[i] = body_force(&inertias[i], w, v, dw, dv);
         rot[i] = r;
         pos[i] = p;
     }
     tau.iter_mut().for_each(|t| *t = 0.0);
     let (mut n, mut f) = ([0.0; 3], [0.0; 3]);
-    for (i, j) in chain.joints.iter().enumerate().rev() {
+    for (i, j) in joints.iter().enumerate().rev() {
         // The wrench carried by joint i: body i's and everything beyond (F_i += X_{i+1} F_{i+1}).
         n = add(n, force[i][0]);
         f = add(f, force[i][1]);
         let t = match j.motion {
-            JointMotion::RevoluteUnit { axis, sign } => sign * entry(n, axis),
-            JointMotion::RevoluteGeneral { a } => dot(a, n),
-            JointMotion::PrismaticUnit { axis, sign } => sign * entry(f, axis),
-            JointMotion::PrismaticGeneral { a } => dot(a, f),
+            Motion::RevoluteUnit { axis, sign } => sign * entry(n, axis),
+            Motion::RevoluteGeneral { a } => dot(a, n),
+            Motion::RevoluteScrew { a, v } => dot(a, n) + dot(v, f),
+            Motion::PrismaticUnit { axis, sign } => sign * entry(f, axis),
+            Motion::PrismaticGeneral { a } => dot(a, f),
         };
         tau[j.coordinate] += j.multiplier * t;
         if i > 0 {
@@ -408,7 +547,7 @@ pub(crate) fn rnea_local(
 /// The net wrench `F = G a + V x* (G V)` on a body of spatial inertia `b` (about its frame's
 /// origin) with the twist `(w, v)` and the acceleration `(dw, dv)`, its frame.
 #[inline(always)]
-fn body_force(b: &super::spatial::SpatialInertia, w: V3, v: V3, dw: V3, dv: V3) -> [V3; 2] {
+fn body_force(b: &SpatialInertia, w: V3, v: V3, dw: V3, dv: V3) -> [V3; 2] {
     let (mass, h, inertia) = (b.mass, b.first_moment, &b.inertia);
     let h = [h.x, h.y, h.z];
     let iw = |x: V3| {

@@ -5,15 +5,17 @@
 //! from a [`crate::Chain`]; every algorithm is a free function over it and a reusable
 //! [`Workspace`], allocation-free, in the style of Pinocchio's `Model` / `Data`. Everything is
 //! computed in the base frame from the space-frame screw axes, as the seed does with its matrix
-//! exponentials (no link frames), except the public [`rnea`] on chains of at most 8 motions, which
-//! runs the same recursion in the bodies' own frames, specialised per joint (equal to rounding;
-//! [`rnea_base_frame`] is the base-frame one, which the library's analyses call). Units: SI
-//! (N m, N, kg, m, rad, s); twists and wrenches angular
-//! first.
+//! exponentials (no link frames), except the inverse dynamics ([`rnea`], [`gravity_torque`],
+//! [`velocity_torque`]), which run one recursion in the bodies' own frames, specialised per joint
+//! (`local.rs`, as Pinocchio's `rnea`), for every chain and every geometry. The base-frame
+//! recursion it is checked against is the tests' reference (`tests/it/common/rnea.rs`). Units: SI
+//! (N m, N, kg, m, rad, s); twists and wrenches angular first.
 //!
 //! - [`model`]: the [`Model`]: bodies, merged inertials ([`MovingBody`]), gravity.
 //! - [`spatial`]: spatial inertias (the ten inertial parameters), wrenches.
-//! - [`rnea`]: inverse dynamics `tau(q, q', q'')`, `g(q)`, `c(q, q')`, energies.
+//! - [`rnea`]: inverse dynamics `tau(q, q', q'')`, `g(q)`, `c(q, q')`, energies; the base-frame
+//!   Newton-Euler pass the derivatives use.
+//! - `local`: the recursion in the bodies' frames behind the inverse dynamics.
 //! - [`crba`]: the mass matrix `M(q)`, the Coriolis matrix `C(q, q')`, forward dynamics.
 //! - [`regressor`]: `Y(q, q', q'')` with `tau = Y pi`.
 //! - [`terms`]: every term of the equations of motion at one state.
@@ -64,9 +66,7 @@ mod workspace;
 pub use crba::{coriolis_matrix, forward_dynamics, mass_matrix};
 pub use model::{DEFAULT_GRAVITY, Drive, Model, MovingBody};
 pub use regressor::{regressor, regressor_parameter_names};
-pub use rnea::{
-    gravity_torque, kinetic_energy, potential_energy, rnea, rnea_base_frame, velocity_torque,
-};
+pub use rnea::{gravity_torque, kinetic_energy, potential_energy, rnea, velocity_torque};
 pub use spatial::{SpatialInertia, Wrench};
 pub use terms::{Terms, terms};
 pub use workspace::Workspace;

@@ -59,10 +59,10 @@ pub struct Model {
     gravity: Vector3<f64>,
     dof: usize,
     coordinate_names: Vec<String>,
-    /// The motions compiled for the local recursion ([`super::local`]); `None` for long chains
-    /// and for models whose geometry was changed ([`Model::with_geometry`]).
+    /// The motions and inertias compiled for the inverse dynamics ([`super::local`]), kept in
+    /// step with the screws, homes and bodies by every constructor.
     #[serde(skip)]
-    local: Option<LocalChain>,
+    local: LocalChain,
 }
 
 impl Model {
@@ -154,23 +154,29 @@ impl Model {
             t *= m.joint.origin;
             homes.push(t);
         }
+        let drives: Vec<Drive> = chain
+            .motions()
+            .iter()
+            .map(|m| Drive {
+                coordinate: m.coordinate,
+                multiplier: m.multiplier,
+                offset: m.offset,
+            })
+            .collect();
+        let inertias = bodies.iter().map(|b| b.inertia).collect();
+        let local = match chain.kernel() {
+            Some(kernel) => LocalChain::from_kernel(kernel, inertias),
+            None => LocalChain::from_screws(chain.screws(), &homes, drive_parts(&drives), inertias),
+        };
         Ok(Self {
             screws: chain.screws().to_vec(),
             homes,
-            drives: chain
-                .motions()
-                .iter()
-                .map(|m| Drive {
-                    coordinate: m.coordinate,
-                    multiplier: m.multiplier,
-                    offset: m.offset,
-                })
-                .collect(),
+            drives,
             bodies,
             gravity: DEFAULT_GRAVITY,
             dof: chain.dof(),
             coordinate_names: chain.joints().iter().map(|j| j.name.clone()).collect(),
-            local: chain.kernel().and_then(LocalChain::new),
+            local,
         })
     }
 
@@ -191,6 +197,7 @@ impl Model {
         for (b, i) in m.bodies.iter_mut().zip(inertias) {
             b.inertia = *i;
         }
+        m.local = self.local.with_inertias(inertias.to_vec());
         Ok(m)
     }
 
@@ -200,13 +207,14 @@ impl Model {
     /// caller's to keep (one per motion).
     pub(crate) fn with_geometry(&self, screws: Vec<Screw>, homes: Vec<Pose>) -> Self {
         debug_assert!(screws.len() == self.screws.len() && homes.len() == self.homes.len());
-        let mut m = self.clone();
-        m.screws = screws;
-        m.homes = homes;
-        // The compiled placements are the nominal ones: the changed model takes the base-frame
-        // recursion.
-        m.local = None;
-        m
+        let inertias = self.bodies.iter().map(|b| b.inertia).collect();
+        let local = LocalChain::from_screws(&screws, &homes, drive_parts(&self.drives), inertias);
+        Self {
+            screws,
+            homes,
+            local,
+            ..self.clone()
+        }
     }
 
     /// The same model with the gravity vector `g` (m/s^2, base frame).
@@ -224,9 +232,9 @@ impl Model {
         Ok(self)
     }
 
-    /// The motions compiled for the local recursion, if the chain has them.
-    pub(crate) fn local(&self) -> Option<&LocalChain> {
-        self.local.as_ref()
+    /// The motions and inertias compiled for the inverse dynamics.
+    pub(crate) fn local(&self) -> &LocalChain {
+        &self.local
     }
 
     /// The gravity vector (m/s^2, base frame).
@@ -298,4 +306,11 @@ impl Model {
         }
         Ok(())
     }
+}
+
+/// `(coordinate, multiplier, offset)` of every drive, for [`LocalChain::from_screws`].
+fn drive_parts(drives: &[Drive]) -> impl Iterator<Item = (usize, f64, f64)> + '_ {
+    drives
+        .iter()
+        .map(|d| (d.coordinate, d.multiplier, d.offset))
 }

@@ -1,8 +1,11 @@
-//! Inverse dynamics by the recursive Newton-Euler algorithm, in product-of-exponentials form:
-//! `tau(q, q', q'') = M(q) q'' + c(q, q') + g(q)`.
+//! Inverse dynamics `tau(q, q', q'') = M(q) q'' + c(q, q') + g(q)`, the gravity and velocity
+//! torques and the energies.
 //!
-//! Every quantity is in the **base frame** (the seed's choice: matrix exponentials and no link
-//! frames, section 5), so the recursion needs no frame change between bodies:
+//! The torques come from one recursion, the recursive Newton-Euler algorithm in the bodies' own
+//! frames ([`super::local`], what Pinocchio's `rnea` does), for every chain. This module also
+//! holds [`pass`], the same Newton-Euler equations written in the **base frame** (the seed's
+//! choice: matrix exponentials and no link frames, section 5) as a *symmetric bilinear form* of
+//! two velocity vectors:
 //!
 //! ```text
 //!   forward, i = 1..n:   J_i  = Ad_{exp([S_1] th_1) ... exp([S_{i-1}] th_{i-1})} S_i
@@ -18,12 +21,16 @@
 //! Robotics section 8.3, written in the space frame). `th_i = m q_c + o` for a mimic joint, with
 //! `th'_i = m q'_c`, `th''_i = m q''_c`; a coordinate's generalised force is the sum over the
 //! motions it drives of `m tau_i` (virtual work). Units: N m for revolute joints, N for prismatic
-//! ones.
+//! ones. [`pass`] is not an inverse dynamics of its own: it gives what the derivatives need in
+//! the base frame (the Coriolis matrix's columns `B(q', e_j)`, [`super::crba`]; the bodies'
+//! accelerations of the regressor, [`super::regressor`]; the state the torque sensitivities to
+//! geometric errors linearise about, [`super::geometric_errors`]).
 
 use super::model::Model;
 use super::spatial::{Wrench, cross_dual};
 use super::workspace::{BodyKinematics, PassBuffers, Workspace, update_kinematics};
 use crate::model::screw::Screw;
+use nalgebra::Vector3;
 
 /// One Newton-Euler pass over the kinematics `kin`: the generalised forces
 /// `M a + B(u, v) + g` into `out.torques`, where `B` is the symmetric bilinear form of the
@@ -84,6 +91,21 @@ pub(super) fn pass(
     }
 }
 
+/// The base-frame state of the Newton-Euler equations at `(q, qd, qdd)` in `ws` (the bodies'
+/// poses, screw axes, inertias, twists, accelerations and wrenches): what the tangent pass of
+/// the torque sensitivities to geometric errors ([`super::geometric_errors`]) linearises about.
+/// Its torques equal [`rnea`]'s to rounding; [`rnea`] is the one the library reports.
+pub(super) fn linearisation_state(
+    model: &Model,
+    ws: &mut Workspace,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) {
+    update_kinematics(model, &mut ws.kin, q);
+    pass(model, &ws.kin, &mut ws.pass, qd, qd, Some(qdd), true);
+}
+
 /// Inverse dynamics: the joint torques `tau = M(q) q'' + c(q, q') + g(q)` (N m or N, one per
 /// coordinate) that move the chain with velocities `qd` and accelerations `qdd` under the model's
 /// gravity.
@@ -94,10 +116,8 @@ pub(super) fn pass(
 ///   [`Model::check`].
 ///
 /// # Performance
-/// `O(n)`, no allocation. Chains of at most 8 motions with their nominal geometry run the
-/// recursion in the bodies' own frames, specialised per joint ([`super::local`], what Pinocchio's
-/// `rnea` does); others the base-frame recursion above ([`rnea_base_frame`]): one exponential,
-/// one inertia transform and a few cross products per motion. The two are equal to rounding.
+/// `O(n)`, no allocation: the recursion in the bodies' own frames, specialised per joint
+/// ([`super::local`]); a few products per revolute joint about a unit axis of its frame.
 ///
 /// # Example
 /// A body held still against gravity needs `g(q)`; the PUMA 560 stretched out (`q = 0`) holds its
@@ -122,39 +142,30 @@ pub fn rnea<'w>(
     qd: &[f64],
     qdd: &[f64],
 ) -> &'w [f64] {
-    match model.local() {
-        Some(local) => {
-            super::local::rnea_local(model, local, q, qd, qdd, &mut ws.pass.torques);
-            &ws.pass.torques
-        }
-        None => rnea_base_frame(model, ws, q, qd, qdd),
-    }
-}
-
-/// [`rnea`] by the base-frame recursion of this module's documentation, whatever the chain: the
-/// reference the local recursion is checked against, and what the library's own analyses call
-/// (their outputs stay bit for bit those of the golden files). It also leaves the body poses, screw axes
-/// and twists in the workspace ([`Workspace::body_poses`], [`Workspace::body_velocities`]).
-///
-/// [`Workspace::body_poses`]: super::Workspace::body_poses
-/// [`Workspace::body_velocities`]: super::Workspace::body_velocities
-pub fn rnea_base_frame<'w>(
-    model: &Model,
-    ws: &'w mut Workspace,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) -> &'w [f64] {
-    update_kinematics(model, &mut ws.kin, q);
-    pass(model, &ws.kin, &mut ws.pass, qd, qd, Some(qdd), true);
+    super::local::rnea_local(
+        model.local(),
+        model.gravity(),
+        q,
+        qd,
+        qdd,
+        &mut ws.pass.torques,
+        &mut ws.local,
+    );
     &ws.pass.torques
 }
 
 /// The gravity torques `g(q) = tau(q, 0, 0)` (N m or N): what holds the chain still.
 pub fn gravity_torque<'w>(model: &Model, ws: &'w mut Workspace, q: &[f64]) -> &'w [f64] {
-    update_kinematics(model, &mut ws.kin, q);
     ws.unit.iter_mut().for_each(|x| *x = 0.0);
-    pass(model, &ws.kin, &mut ws.pass, &ws.unit, &ws.unit, None, true);
+    super::local::rnea_local(
+        model.local(),
+        model.gravity(),
+        q,
+        &ws.unit,
+        &ws.unit,
+        &mut ws.pass.torques,
+        &mut ws.local,
+    );
     &ws.pass.torques
 }
 
@@ -165,8 +176,16 @@ pub fn velocity_torque<'w>(
     q: &[f64],
     qd: &[f64],
 ) -> &'w [f64] {
-    update_kinematics(model, &mut ws.kin, q);
-    pass(model, &ws.kin, &mut ws.pass, qd, qd, None, false);
+    ws.unit.iter_mut().for_each(|x| *x = 0.0);
+    super::local::rnea_local(
+        model.local(),
+        Vector3::zeros(),
+        q,
+        qd,
+        &ws.unit,
+        &mut ws.pass.torques,
+        &mut ws.local,
+    );
     &ws.pass.torques
 }
 

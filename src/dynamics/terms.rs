@@ -45,7 +45,7 @@ pub fn terms(
     qdd: &[f64],
 ) -> Result<Terms> {
     model.check(&[("q", q), ("q'", qd), ("q''", qdd)])?;
-    let tau = super::rnea_base_frame(model, ws, q, qd, qdd).to_vec();
+    let tau = super::rnea(model, ws, q, qd, qdd).to_vec();
     let coriolis = super::velocity_torque(model, ws, q, qd).to_vec();
     let gravity_torque = super::gravity_torque(model, ws, q).to_vec();
     let mass_matrix = super::mass_matrix(model, ws, q).clone();

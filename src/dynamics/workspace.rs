@@ -3,6 +3,7 @@
 //! Like [`crate::kinematics::jacobian::Workspace`] (and Pinocchio's `Data`): create one per model
 //! (and per thread) with [`Workspace::new`]; every kernel then runs without heap allocation.
 
+use super::local::LocalScratch;
 use super::model::Model;
 use super::spatial::{SpatialInertia, Wrench};
 use crate::model::screw::{Pose, Screw};
@@ -38,6 +39,8 @@ pub(super) struct PassBuffers {
 /// Work buffers for the dynamics kernels of one [`Model`].
 #[derive(Debug, Clone)]
 pub struct Workspace {
+    /// The buffers of the inverse dynamics ([`super::local`]).
+    pub(super) local: LocalScratch,
     pub(super) kin: BodyKinematics,
     pub(super) pass: PassBuffers,
     /// A unit coordinate vector (the Coriolis matrix's columns).
@@ -60,6 +63,7 @@ impl Workspace {
         let (n, nm) = (model.dof(), model.motions());
         let zero = Screw::prismatic(nalgebra::Vector3::zeros());
         Self {
+            local: LocalScratch::new(nm),
             kin: BodyKinematics {
                 poses: model.homes().to_vec(),
                 columns: vec![zero; nm],
@@ -79,25 +83,6 @@ impl Workspace {
             coriolis: DMatrix::zeros(n, n),
             regressor: DMatrix::zeros(n, super::spatial::PARAMETERS_PER_BODY * nm),
         }
-    }
-
-    /// The body frames `T_i(q)` (base frame) of the last base-frame kernel call (every kernel but
-    /// [`super::rnea`] on a short chain, which runs in the bodies' frames: call
-    /// [`super::rnea_base_frame`] to have these).
-    pub fn body_poses(&self) -> &[Pose] {
-        &self.kin.poses
-    }
-
-    /// The space-frame screw axis of every motion at the last base-frame kernel call's `q` (see
-    /// [`Workspace::body_poses`]).
-    pub fn motion_columns(&self) -> &[Screw] {
-        &self.kin.columns
-    }
-
-    /// The twist of every body (base frame, angular first) of the last base-frame inverse-dynamics
-    /// pass (see [`Workspace::body_poses`]).
-    pub fn body_velocities(&self) -> &[Screw] {
-        &self.pass.velocities
     }
 }
 

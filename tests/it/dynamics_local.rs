@@ -1,11 +1,16 @@
-//! The local-frame, per-joint specialised RNEA ([`dynamics::rnea`] on chains of at most 8
-//! motions) against the base-frame recursion ([`dynamics::rnea_base_frame`]) to 1e-12 N m: the
-//! UR5, the Panda, the PUMA 560, the R-R-R, random chains (unit and general axes, origins with
-//! no rotation, one about a unit axis and general ones, revolute and prismatic joints, a mimic
-//! joint) at random states, with gravity in any direction. The Pinocchio references
-//! (`tests/dynamics_pinocchio.rs`) go through `rnea` too, so they check the local recursion.
+//! The inverse dynamics ([`dynamics::rnea`], [`dynamics::gravity_torque`],
+//! [`dynamics::velocity_torque`]: the recursion in the bodies' frames, specialised per joint)
+//! against the tests' base-frame recursion ([`common::rnea::rnea_base_frame`]) to 1e-12 N m (or
+//! 1e-12 relative above 1 N m): the UR5, the Panda, the PUMA 560, the R-R-R, random chains (unit
+//! and general axes, origins with no rotation, one about a unit axis and general ones, revolute
+//! and prismatic joints, a mimic joint), chains longer than the compiled kernels (9 to 14
+//! joints) and geometries changed by geometric errors (axes off their frames' origins), at
+//! random states, with gravity in any direction. The Pinocchio references
+//! (`dynamics_pinocchio.rs`) go through `rnea` too.
 
+use chainacc::dynamics::geometric_errors::actual_model;
 use chainacc::dynamics::{self, Model, Workspace};
+use chainacc::errors::{ErrorModel, ParameterSet};
 use chainacc::urdf::{ChainSpec, chain_from_str};
 use chainacc::{Chain, load_chain};
 use nalgebra::Vector3;
@@ -14,13 +19,62 @@ use rand_pcg::Pcg64;
 
 use crate::common;
 use common::fixtures::repo;
+use common::rnea::rnea_base_frame;
 
 const TOL: f64 = 1e-12;
 
-/// Compares `rnea` with `rnea_base_frame` at `samples` random states; returns the largest
-/// torque (N m) seen, so that callers can check the comparison was not trivial.
+/// Asserts `fast` equals the reference `reference` to [`TOL`] times the scale of the torques
+/// (their largest magnitude, at least 1 N m: rounding is relative to the whole sum, and a joint
+/// whose torque cancels to 0 carries the others' rounding); returns the largest reference entry.
+#[track_caller]
+fn agree(fast: &[f64], reference: &[f64], what: &str) -> f64 {
+    assert_eq!(fast.len(), reference.len(), "{what}: lengths");
+    let largest = reference.iter().fold(0.0f64, |m, b| m.max(b.abs()));
+    for (i, (a, b)) in fast.iter().zip(reference).enumerate() {
+        assert!(
+            (a - b).abs() <= TOL * largest.max(1.0),
+            "{what} joint {i}: local {a} vs base frame {b} (largest {largest})"
+        );
+    }
+    largest
+}
+
+/// Compares `rnea`, `gravity_torque` and `velocity_torque` of `model` with the base-frame
+/// reference at `samples` random states; returns the largest torque (N m) seen, so that callers
+/// can check the comparison was not trivial.
+fn check_model(model: &Model, what: &str, samples: usize, rng: &mut Pcg64) -> f64 {
+    let n = model.dof();
+    let mut ws = Workspace::new(model);
+    let mut largest = 0.0f64;
+    for k in 0..samples {
+        let mut r = |s: f64| (0..n).map(|_| rng.random_range(-s..s)).collect::<Vec<_>>();
+        let (q, qd, qdd) = (r(3.0), r(2.0), r(4.0));
+        let z = vec![0.0; n];
+        let at = format!("{what} sample {k} (q {q:?})");
+        let tau = dynamics::rnea(model, &mut ws, &q, &qd, &qdd).to_vec();
+        largest = largest.max(agree(
+            &tau,
+            &rnea_base_frame(model, &q, &qd, &qdd, true),
+            &at,
+        ));
+        let g = dynamics::gravity_torque(model, &mut ws, &q).to_vec();
+        agree(
+            &g,
+            &rnea_base_frame(model, &q, &z, &z, true),
+            &format!("{at}, g(q)"),
+        );
+        let c = dynamics::velocity_torque(model, &mut ws, &q, &qd).to_vec();
+        agree(
+            &c,
+            &rnea_base_frame(model, &q, &qd, &z, false),
+            &format!("{at}, c(q, q')"),
+        );
+    }
+    largest
+}
+
+/// [`check_model`] on the model of `chain` under standard gravity and a random one.
 fn check(chain: &Chain, what: &str, samples: usize, rng: &mut Pcg64) -> f64 {
-    let n = chain.dof();
     let mut largest = 0.0f64;
     for gravity in [
         Vector3::new(0.0, 0.0, -9.81),
@@ -31,37 +85,28 @@ fn check(chain: &Chain, what: &str, samples: usize, rng: &mut Pcg64) -> f64 {
         ),
     ] {
         let model = Model::new(chain).unwrap().with_gravity(gravity).unwrap();
-        let mut ws = Workspace::new(&model);
-        for k in 0..samples {
-            let mut r = |s: f64| (0..n).map(|_| rng.random_range(-s..s)).collect::<Vec<_>>();
-            let (q, qd, qdd) = (r(3.0), r(2.0), r(4.0));
-            let fast = dynamics::rnea(&model, &mut ws, &q, &qd, &qdd).to_vec();
-            let general = dynamics::rnea_base_frame(&model, &mut ws, &q, &qd, &qdd).to_vec();
-            for (i, (a, b)) in fast.iter().zip(&general).enumerate() {
-                assert!(
-                    (a - b).abs() <= TOL * b.abs().max(1.0),
-                    "{what} sample {k} joint {i}: local {a} vs base frame {b} (q {q:?})"
-                );
-                largest = largest.max(b.abs());
-            }
-        }
+        largest = largest.max(check_model(&model, what, samples, rng));
     }
     largest
+}
+
+fn bundled(name: &str) -> Chain {
+    let path = repo(&format!("robots/{name}.urdf"));
+    load_chain(&path, &ChainSpec::default()).unwrap_or_else(|_| {
+        let tip = chainacc::urdf::guess_tip_in_file(&path, None).unwrap().tip;
+        let spec = ChainSpec {
+            tip: Some(tip),
+            ..Default::default()
+        };
+        load_chain(&path, &spec).unwrap()
+    })
 }
 
 #[test]
 fn bundled_robots() {
     let mut rng = Pcg64::seed_from_u64(13);
     for name in ["ur5", "panda", "puma560", "rrr"] {
-        let path = repo(&format!("robots/{name}.urdf"));
-        let chain = load_chain(&path, &ChainSpec::default()).unwrap_or_else(|_| {
-            let tip = chainacc::urdf::guess_tip_in_file(&path, None).unwrap().tip;
-            let spec = ChainSpec {
-                tip: Some(tip),
-                ..Default::default()
-            };
-            load_chain(&path, &spec).unwrap()
-        });
+        let chain = bundled(name);
         assert!(chain.kernel().is_some(), "{name}: compiled");
         let largest = check(&chain, name, 200, &mut rng);
         assert!(
@@ -154,5 +199,53 @@ fn random_chains() {
         assert!(chain.kernel().is_some(), "{what}: compiled");
         let largest = check(&chain, &what, 20, &mut rng);
         assert!(largest > 0.1, "{what}: torques {largest} are not trivial");
+    }
+}
+
+/// Chains of 9 to 14 joints have no compiled kernel: their placements come from the screws and
+/// homes.
+#[test]
+fn long_chains() {
+    let mut rng = Pcg64::seed_from_u64(7);
+    for k in 0..12 {
+        let joints = rng.random_range(9..=14);
+        let text = random_urdf(&mut rng, joints, k % 3 == 0);
+        let what = format!("long chain {k} ({joints} joints)");
+        let chain = chain_from_str(&text, "random.urdf", &ChainSpec::default())
+            .unwrap_or_else(|e| panic!("{what}: {e}\n{text}"));
+        assert!(chain.kernel().is_none(), "{what}: longer than a kernel");
+        let largest = check(&chain, &what, 10, &mut rng);
+        assert!(largest > 0.1, "{what}: torques {largest} are not trivial");
+    }
+}
+
+/// Models whose geometry was changed by random geometric errors of every parameter (axes and
+/// origins moved, so the body-frame screws have a linear part) on the bundled arms.
+#[test]
+fn changed_geometries() {
+    let mut rng = Pcg64::seed_from_u64(41);
+    for name in ["ur5", "panda", "puma560", "rrr"] {
+        let chain = bundled(name);
+        let model = Model::new(&chain).unwrap();
+        let em = ErrorModel::new(&chain).unwrap();
+        // Every parameter but the DH ones (which describe the whole chain on their own).
+        let cat = em.catalogue();
+        let all: Vec<usize> = (0..cat.len())
+            .filter(|&i| !cat.get(i).name.contains(".dh."))
+            .collect();
+        for trial in 0..3 {
+            let values = all.iter().map(|_| rng.random_range(-0.05..0.05)).collect();
+            let set = ParameterSet::with_values(em.catalogue(), all.clone(), values).unwrap();
+            let actual = actual_model(&model, &em, &set).unwrap();
+            let moved = actual
+                .screws()
+                .iter()
+                .zip(model.screws())
+                .any(|(a, b)| (a.v - b.v).norm() > 1e-3);
+            assert!(moved, "{name}: the errors move the axes");
+            let what = format!("{name} with geometric errors, trial {trial}");
+            let largest = check_model(&actual, &what, 20, &mut rng);
+            assert!(largest > 1.0, "{what}: torques {largest} are not trivial");
+        }
     }
 }

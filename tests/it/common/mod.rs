@@ -6,6 +6,7 @@
 //! * [`json`]: numbers and strings out of JSON values;
 //! * [`stream`]: checks of a streamed trajectory against the same one held in memory;
 //! * [`reference`]: the Pinocchio reference values and the comparison of a chain with them;
+//! * [`rnea`]: the base-frame Newton-Euler recursion, the reference of the inverse dynamics;
 //! * [`strategies`]: proptest strategies for random chains;
 //! * [`cli`]: running the real binary;
 //! * [`fuzz`]: the fuzzing machinery of `tests/fuzz_*.rs`;
@@ -20,6 +21,7 @@ pub mod fixtures;
 pub mod fuzz;
 pub mod json;
 pub mod reference;
+pub mod rnea;
 pub mod strategies;
 pub mod stream;
 pub mod xacro;
