@@ -10,8 +10,9 @@
 use crate::convert::{self, json_to_py};
 use crate::errors::{OrRaise, invalid};
 use chainacc::analysis::geometric::{GeometricOptions, geometric_at};
+use chainacc::config::{inertial_file, params_file as file};
 use chainacc::dynamics::{self, inertial_errors, parameters};
-use chainacc::errors::{ErrorModel, ParameterSet, file};
+use chainacc::errors::{ErrorModel, ParameterSet};
 use chainacc::tolerance::Allowed;
 use numpy::IntoPyArray;
 use numpy::ndarray::Array2;
@@ -173,8 +174,8 @@ fn inertial_set(
     params: &Bound<'_, PyAny>,
 ) -> PyResult<Vec<parameters::InertialError>> {
     match source(params)? {
-        Source::Mapping(m) => parameters::errors_from_mapping(&m, "params", chain).or_raise(),
-        Source::File(p) => parameters::read_errors_file(&p, chain).or_raise(),
+        Source::Mapping(m) => inertial_file::errors_from_mapping(&m, "params", chain).or_raise(),
+        Source::File(p) => inertial_file::read_errors_file(&p, chain).or_raise(),
     }
 }
 

@@ -83,7 +83,7 @@ pub struct GeometricResult {
 /// # Example
 /// ```
 /// use chainacc::analysis::geometric::{geometric_at, GeometricOptions};
-/// use chainacc::errors::{ErrorModel, file};
+/// use chainacc::{config::params_file as file, errors::ErrorModel};
 /// use chainacc::tolerance::Allowed;
 /// let chain = chainacc::urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
 /// let model = ErrorModel::new(&chain).unwrap();

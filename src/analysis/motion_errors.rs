@@ -114,10 +114,10 @@ pub struct MotionOptions {
 /// # Example
 /// ```
 /// use chainacc::analysis::motion_errors::{motion_errors_at, MotionOptions};
-/// use chainacc::errors::{ErrorModel, rate_file};
+/// use chainacc::{config::params_file, errors::ErrorModel};
 /// let chain = chainacc::urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
 /// let model = ErrorModel::new(&chain).unwrap();
-/// let (set, rates) = rate_file::parse(&chain, model.catalogue(), "joint1.qd: 0.01 rad/s\n", "p").unwrap();
+/// let (set, rates) = params_file::parse_with_rates(&chain, model.catalogue(), "joint1.qd: 0.01 rad/s\n", "p").unwrap();
 /// let m = motion_errors_at(&model, &set, &rates, &[0.3, 0.4, -1.0], &[0.5, 0.0, 0.0], &[0.0; 3], &MotionOptions::default()).unwrap();
 /// // Joint 1 turns about the base z axis: its rate error turns the tool by 0.01 rad/s about z.
 /// approx::assert_relative_eq!(m.velocity.linear_error.angular[2], 0.01, epsilon = 1e-15);

@@ -32,7 +32,8 @@ pub(crate) fn errors_cmd(args: &ChainArgs, e: &ErrorsArgs) -> Result<()> {
     let chain = args.load()?;
     let model = ErrorModel::new(&chain)?;
     let q = args.joints(&chain, &e.joints, "--joints")?;
-    let (set, rates) = chainacc::errors::rate_file::load(&chain, model.catalogue(), &e.params)?;
+    let (set, rates) =
+        chainacc::config::params_file::load_with_rates(&chain, model.catalogue(), &e.params)?;
     let lists = |t: &Option<String>, flag| t.as_deref().map(|a| input::list(a, flag)).transpose();
     let (position, rotation) = (
         lists(&e.allowed, "--allowed")?,
@@ -294,7 +295,7 @@ pub(crate) fn dynamics_cmd(args: &ChainArgs, d: &DynamicsArgs) -> Result<()> {
     let set = d
         .params
         .as_ref()
-        .map(|p| error_set::ErrorSet::read(p, &chain))
+        .map(|p| chainacc::config::inertial_file::read_error_set(p, &chain))
         .transpose()?;
     let errors = match &set {
         None => None,

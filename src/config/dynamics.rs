@@ -17,7 +17,6 @@
 
 use super::LoadedConfig;
 use crate::analysis::dynamic::DynamicsSettings;
-use crate::dynamics::error_set::ErrorSet;
 use crate::error::Result;
 use crate::model::Chain;
 use serde::Deserialize;
@@ -59,15 +58,19 @@ pub(super) fn resolve(cfg: &LoadedConfig, chain: &Chain) -> Result<Option<Dynami
     }
     let errors = match &d.errors {
         Some(m) if !m.is_empty() => Some(
-            ErrorSet::from_mapping(m, &cfg.name(), Some(&section_text(&cfg.text)), chain).map_err(
-                |e| match e {
-                    crate::Error::Config { origin, message } => crate::Error::Config {
-                        origin,
-                        message: format!("dynamics.errors: {message}"),
-                    },
-                    e => cfg.error(format!("dynamics.errors: {e}")),
+            super::inertial_file::error_set_from_mapping(
+                m,
+                &cfg.name(),
+                Some(&section_text(&cfg.text)),
+                chain,
+            )
+            .map_err(|e| match e {
+                crate::Error::Config { origin, message } => crate::Error::Config {
+                    origin,
+                    message: format!("dynamics.errors: {message}"),
                 },
-            )?,
+                e => cfg.error(format!("dynamics.errors: {e}")),
+            })?,
         ),
         _ => None,
     };

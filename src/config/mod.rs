@@ -11,6 +11,10 @@
 //!   [`crate::analysis::Settings`] ([`LoadedConfig::resolve`]).
 //! - [`input`]: the parser of quantities the config and the command line share.
 //! - [`init`]: a commented starter config for a URDF (`chainacc init`).
+//! - [`params_file`]: parameter files and the `geometric_errors:` section (geometric, joint and
+//!   rate errors), read into validated SI values for [`crate::errors`].
+//! - [`inertial_file`]: MD-type and mixed error files and the `dynamics: errors:` section, read
+//!   into validated SI values for [`crate::dynamics`].
 
 use crate::analysis::{Analysis, Settings};
 use crate::error::{Error, Result};
@@ -19,8 +23,10 @@ use crate::tolerance::Allowed;
 use crate::units::AngleUnit;
 
 pub mod dynamics;
+pub mod inertial_file;
 pub mod init;
 pub mod input;
+pub mod params_file;
 pub mod rates_input;
 mod resolve;
 pub mod schema;

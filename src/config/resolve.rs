@@ -144,7 +144,7 @@ fn geometric(cfg: &LoadedConfig, chain: &Chain) -> Result<Option<GeometricSettin
         return Ok(None);
     };
     let model = crate::errors::ErrorModel::new(chain)?;
-    let (rest, rates) = crate::errors::rate_file::split(chain, &g.parameters, &cfg.name())
+    let (rest, rates) = super::params_file::split_rates(chain, &g.parameters, &cfg.name())
         .map_err(|e| match e {
             crate::Error::Config { origin, message } => crate::Error::Config {
                 origin,
@@ -155,7 +155,7 @@ fn geometric(cfg: &LoadedConfig, chain: &Chain) -> Result<Option<GeometricSettin
     let set = if rest.is_empty() && !g.parameters.is_empty() {
         crate::errors::ParameterSet::with_values(model.catalogue(), vec![], vec![])
     } else {
-        crate::errors::file::from_mapping(model.catalogue(), &rest, &cfg.name(), Some(&cfg.text))
+        super::params_file::from_mapping(model.catalogue(), &rest, &cfg.name(), Some(&cfg.text))
     }
     .map_err(|e| match e {
         crate::Error::Config { origin, message } => crate::Error::Config {

@@ -301,7 +301,7 @@ pub struct AllocationConfig {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeometricErrorsConfig {
-    /// Parameter name to error, as in a parameter file ([`crate::errors::file`]):
+    /// Parameter name to error, as in a parameter file ([`crate::config::params_file`]):
     /// `joint2.origin.z: 0.5 mm`, `joint1.q: { sigma: 0.01 deg }`.
     pub parameters: serde_yaml::Mapping,
     /// The probability of the statistical tolerances, all limited rows at once (default 0.9973).

@@ -2,8 +2,8 @@
 //! errors (`joint2.q: 0.01 deg`, `joint2.origin.z: 0.5 mm`) in one set, and the torque errors
 //! they cause together (the seed's eq. 37-39: `E_ydQk = [E_yQk; E_MDQk]`).
 //!
-//! - [`ErrorSet`]: the two kinds, parsed from one YAML mapping ([`ErrorSet::from_yaml`],
-//!   [`ErrorSet::from_mapping`] for a config's `dynamics: errors:`).
+//! - [`ErrorSet`]: the two kinds, validated and in SI (read from one YAML mapping at the entry,
+//!   [`crate::config::inertial_file::error_set_from_yaml`]).
 //! - [`torque_errors`]: linear (the MD sensitivities of [`super::inertial_errors`] and the
 //!   analytic geometric ones of [`super::geometric_errors`], side by side), exact (the RNEA of
 //!   the actual robot: perturbed inertials and geometry), worst case and RSS.
@@ -12,14 +12,13 @@
 
 use super::inertial_errors::{self, TorqueErrors, perturbed_inertials};
 use super::model::Model;
-use super::parameters::{InertialError, InertialParameter, errors_located};
+use super::parameters::{InertialError, InertialParameter};
 use super::workspace::Workspace;
 use crate::error::{Error, Result};
 use crate::errors::ErrorModel;
 use crate::errors::params::ParameterSet;
 use crate::model::Chain;
 use nalgebra::{DMatrix, DVector};
-use serde_yaml::{Mapping, Value};
 
 /// MD-type and geometric/joint errors together.
 #[derive(Debug, Clone)]
@@ -38,103 +37,6 @@ pub fn is_inertial_name(name: &str) -> bool {
 }
 
 impl ErrorSet {
-    /// The errors of a YAML mapping `text` (a `--params` file); `origin` names it in messages.
-    ///
-    /// # Errors
-    /// [`Error::Config`] naming the file and the key: not a mapping, empty, an unknown name (with
-    /// "did you mean"), a bad value, a standard deviation (`{sigma: ..}`: torque errors take
-    /// signed errors or bounds).
-    ///
-    /// # Example
-    /// ```
-    /// use chainacc::{dynamics::error_set::ErrorSet, urdf};
-    /// let chain = urdf::load_chain("robots/puma560.urdf", &Default::default()).unwrap();
-    /// let e = ErrorSet::from_yaml("link2.mass: 1%\njoint2.origin.z: 0.5 mm\n", "e.yaml", &chain).unwrap();
-    /// assert_eq!(e.names(), ["link2.mass", "joint2.origin.z"]);
-    /// ```
-    pub fn from_yaml(text: &str, origin: &str, chain: &Chain) -> Result<Self> {
-        let config = |message: String| Error::Config {
-            origin: origin.to_string(),
-            message,
-        };
-        let value: Value = serde_yaml::from_str(text).map_err(|e| config(e.to_string()))?;
-        let Value::Mapping(map) = value else {
-            return Err(config(
-                "expected a mapping from parameter name to error, like `link3.mass: 1%` or \
-                 `joint2.origin.z: 0.5 mm`"
-                    .into(),
-            ));
-        };
-        if map.is_empty() {
-            return Err(config(
-                "no parameters: give at least one, like `link3.mass: 1%`".into(),
-            ));
-        }
-        Self::from_mapping(&map, origin, Some(text), chain)
-    }
-
-    /// [`ErrorSet::from_yaml`] of a file.
-    pub fn read(path: &std::path::Path, chain: &Chain) -> Result<Self> {
-        let text = crate::error::read_text(path)?;
-        Self::from_yaml(&text, &path.display().to_string(), chain)
-    }
-
-    /// The errors of a parsed mapping (maybe empty); `text`, when given, locates a key's line.
-    ///
-    /// # Errors
-    /// As [`ErrorSet::from_yaml`].
-    pub fn from_mapping(
-        map: &Mapping,
-        origin: &str,
-        text: Option<&str>,
-        chain: &Chain,
-    ) -> Result<Self> {
-        let model = ErrorModel::new(chain)?;
-        // MD-type: an inertial suffix, or a name the geometric catalogue does not know that
-        // starts with a link's name (so a misspelled `link3.mas` gets the inertial "did you mean").
-        let inertial = |name: &str| {
-            let link = name.split('.').next().unwrap_or("");
-            is_inertial_name(name)
-                || (model.catalogue().index(name).is_err()
-                    && chain.links().iter().any(|l| l.name == link))
-        };
-        let (mut md, mut geo) = (Mapping::new(), Mapping::new());
-        for (k, v) in map {
-            let is_md = k.as_str().is_some_and(inertial);
-            if is_md { &mut md } else { &mut geo }.insert(k.clone(), v.clone());
-        }
-        // `origin:line` of a key, when `text` holds it.
-        let at = |key: &str| match text.and_then(|t| crate::errors::file::line_of(t, key)) {
-            Some(l) => format!("{origin}:{l}"),
-            None => origin.to_string(),
-        };
-        let inertial = if md.is_empty() {
-            Vec::new()
-        } else {
-            errors_located(&md, origin, text, chain)?
-        };
-        let geometric = if geo.is_empty() {
-            ParameterSet::with_values(model.catalogue(), Vec::new(), Vec::new())?
-        } else {
-            crate::errors::file::from_mapping(model.catalogue(), &geo, origin, text)?
-        };
-        if let Some(k) = geometric.sigmas.iter().position(Option::is_some) {
-            let name = &model.catalogue().get(geometric.indices[k]).name;
-            return Err(Error::Config {
-                origin: at(name),
-                message: format!(
-                    "{name}: torque errors take a signed error or a bound (like 0.5 mm), not a \
-                     standard deviation"
-                ),
-            });
-        }
-        Ok(Self {
-            inertial,
-            model,
-            geometric,
-        })
-    }
-
     /// The parameters' names: the MD-type ones, then the geometric ones.
     pub fn names(&self) -> Vec<String> {
         let mut v: Vec<String> = self.inertial.iter().map(|e| e.parameter.name()).collect();

@@ -136,7 +136,7 @@ pub struct TorqueErrors {
 /// A 1 % mass error of the PUMA 560's upper arm: linear and exact agree (torques are linear in the
 /// masses).
 /// ```
-/// use chainacc::{dynamics::{self, parameters::errors_from_yaml}, urdf};
+/// use chainacc::{config::inertial_file::errors_from_yaml, dynamics, urdf};
 /// let chain = urdf::load_chain("robots/puma560.urdf", &Default::default()).unwrap();
 /// let model = dynamics::Model::new(&chain).unwrap();
 /// let mut ws = dynamics::Workspace::new(&model);

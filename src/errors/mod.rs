@@ -30,7 +30,6 @@
 //!
 //! # Modules
 //! - [`params`]: the parameter catalogue of a chain and parameter sets.
-//! - [`file`]: parameter files (`joint2.origin.z: 0.5 mm`, `{sigma: 0.1 mm}`).
 //! - [`transfer`]: the transfer matrix, one file per error type.
 //! - [`direct`]: the direct model: linear, second order, exact, worst case, RSS and sigmas,
 //!   contributions.
@@ -39,7 +38,6 @@
 //! - [`identify`]: identifiability over many configurations.
 
 pub mod direct;
-pub mod file;
 pub mod identify;
 pub mod inverse;
 pub mod motion;

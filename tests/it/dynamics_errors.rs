@@ -2,10 +2,11 @@
 //! with the changed inertials; the allowed inertial errors (inverse); the base parameters.
 
 use crate::common;
+use chainacc::config::inertial_file::errors_from_yaml;
 use chainacc::dynamics::identify::{IdentifyOptions, base_parameters};
 use chainacc::dynamics::inertial_errors::{torque_errors, torque_sensitivity};
 use chainacc::dynamics::inverse::{allowed_inertial_errors, relative_scales};
-use chainacc::dynamics::parameters::{InertialError, InertialParameter, errors_from_yaml};
+use chainacc::dynamics::parameters::{InertialError, InertialParameter};
 use chainacc::dynamics::{self, Model, Workspace};
 use chainacc::tolerance::Method;
 use chainacc::urdf::{ChainSpec, chain_from_str};

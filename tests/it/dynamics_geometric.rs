@@ -4,6 +4,7 @@
 //! `Chain::with_origins`, joint offsets through a shifted `q`), and halving all errors quarters
 //! the gap between the linear and the exact torque errors.
 
+use chainacc::config::inertial_file::error_set_from_yaml;
 use chainacc::dynamics::error_set::{ErrorSet, torque_errors};
 use chainacc::dynamics::geometric_errors::{actual_model, torque_sensitivity};
 use chainacc::dynamics::{self, Model, Workspace};
@@ -234,7 +235,7 @@ fn halving_the_errors_quarters_the_gap_between_linear_and_exact() {
         let em = ErrorModel::new(&chain).unwrap();
         let state = [s[0].as_slice(), s[1].as_slice(), s[2].as_slice()];
         for dh in [false, true] {
-            let errors = ErrorSet::from_yaml(&mixed(&chain, &em, dh), "mixed", &chain).unwrap();
+            let errors = error_set_from_yaml(&mixed(&chain, &em, dh), "mixed", &chain).unwrap();
             let mut ws = Workspace::new(&model);
             let gap = |e: &ErrorSet, ws: &mut Workspace| {
                 let t = torque_errors(&chain, &model, ws, state, e).unwrap();

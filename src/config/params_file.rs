@@ -1,5 +1,6 @@
 //! Parameter files and the config's `geometric_errors:` section: a YAML mapping from parameter
-//! name to its error.
+//! name to its error, read here at the entry and handed to [`crate::errors`] as a validated,
+//! SI-unit [`ParameterSet`] (and [`RateErrors`]).
 //!
 //! ```yaml
 //! joint2.origin.z: 0.5 mm              # a signed value (bare numbers are SI: m, rad)
@@ -11,9 +12,25 @@
 //! A signed value is used as given by the linear, second-order and exact models and as a bound by
 //! the worst case; a standard deviation by the statistical figures. Entries keep the file's
 //! order.
+//!
+//! Beside them a file may give joint-rate and joint-acceleration errors, `J.qd` (rad/s or m/s)
+//! and `J.qdd` (rad/s^2 or m/s^2) for a joint `J` of the chain
+//! ([`crate::errors::rate_file::rate_parameter`]; [`parse_with_rates`], [`load_with_rates`]):
+//!
+//! ```yaml
+//! joint2.origin.z: 0.5 mm
+//! joint1.qd: 0.01 deg/s        # a bare number is SI (rad/s, or m/s for a prismatic joint)
+//! joint1.qdd: 0.1 deg/s^2
+//! ```
+//!
+//! Like every other value, a rate error is signed: the linear and exact models use it as given,
+//! the worst case as a bound.
 
 use crate::error::{Error, Result};
+use crate::errors::motion::RateErrors;
 use crate::errors::params::{Catalogue, ParamUnit, ParameterSet};
+use crate::errors::rate_file::{Order, rate_parameter};
+use crate::model::Chain;
 use crate::units::{Dimension, Quantity};
 use serde_yaml::{Mapping, Value};
 
@@ -32,7 +49,7 @@ pub fn load(cat: &Catalogue, path: &std::path::Path) -> Result<ParameterSet> {
 ///
 /// # Example
 /// ```
-/// use chainacc::{errors::{Catalogue, file}, urdf};
+/// use chainacc::{config::params_file as file, errors::Catalogue, urdf};
 /// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
 /// let cat = Catalogue::new(&chain).unwrap();
 /// let set = file::parse(&cat, "joint2.origin.z: 0.5 mm\njoint1.q: {sigma: 0.01 deg}\n", "p.yaml").unwrap();
@@ -200,4 +217,101 @@ pub(crate) fn line_of(text: &str, key: &str) -> Option<usize> {
             })
         })
         .map(|i| i + 1)
+}
+
+/// Splits a mapping into its geometric entries and the rate errors (`J.qd`, `J.qdd`).
+///
+/// # Errors
+/// [`Error::Config`] naming `origin` for an unknown joint, a value of the wrong unit or a rate
+/// given twice.
+pub fn split_rates(chain: &Chain, m: &Mapping, origin: &str) -> Result<(Mapping, RateErrors)> {
+    let mut rest = Mapping::new();
+    let mut rates = RateErrors::zeros(chain.dof());
+    let mut seen = std::collections::HashSet::new();
+    for (k, v) in m {
+        let name = k.as_str().unwrap_or("");
+        let fail = |e: Error| Error::Config {
+            origin: origin.to_string(),
+            message: e.to_string(),
+        };
+        let Some((c, order)) = rate_parameter(chain, name).map_err(fail)? else {
+            rest.insert(k.clone(), v.clone());
+            continue;
+        };
+        if !seen.insert(name.to_string()) {
+            return Err(fail(Error::InvalidInput(format!(
+                "parameter '{name}' is given twice"
+            ))));
+        }
+        let kind = chain.joints()[c].kind;
+        let dim = match order {
+            Order::Rate => Dimension::of_joint_rate(kind),
+            Order::Acceleration => Dimension::of_joint_acceleration(kind),
+        };
+        let value = match v {
+            Value::Number(n) => n.as_f64().unwrap_or(f64::NAN),
+            Value::String(s) => Quantity::parse(s)
+                .map_err(|e| fail(Error::InvalidInput(format!("{name}: {e}"))))?
+                .to_si(dim, name)
+                .map_err(fail)?,
+            _ => {
+                return Err(fail(Error::InvalidInput(format!(
+                    "{name}: expected a number or a quantity like \"0.01 deg/s\""
+                ))));
+            }
+        };
+        if !value.is_finite() {
+            return Err(fail(Error::InvalidInput(format!(
+                "{name}: {value} is not finite"
+            ))));
+        }
+        match order {
+            Order::Rate => rates.qd[c] = value,
+            Order::Acceleration => rates.qdd[c] = value,
+        }
+    }
+    Ok((rest, rates))
+}
+
+/// Parses a parameter file with geometric and rate errors; `origin` names it in messages.
+///
+/// # Errors
+/// As [`load`], and [`split_rates`]'s; a file with neither kind of error.
+///
+/// # Example
+/// ```
+/// use chainacc::{config::params_file, errors::Catalogue, urdf};
+/// let chain = urdf::load_chain("robots/rrr.urdf", &Default::default()).unwrap();
+/// let cat = Catalogue::new(&chain).unwrap();
+/// let (set, rates) = params_file::parse_with_rates(&chain, &cat, "joint2.origin.z: 0.5 mm\njoint1.qd: 0.1 rad/s\n", "p.yaml").unwrap();
+/// assert_eq!(set.values, [0.0005]);
+/// assert_eq!(rates.qd, [0.1, 0.0, 0.0]);
+/// ```
+pub fn parse_with_rates(
+    chain: &Chain,
+    cat: &Catalogue,
+    text: &str,
+    origin: &str,
+) -> Result<(ParameterSet, RateErrors)> {
+    let Ok(Value::Mapping(m)) = serde_yaml::from_str::<Value>(text) else {
+        return parse(cat, text, origin).map(|s| (s, RateErrors::zeros(chain.dof())));
+    };
+    let (rest, rates) = split_rates(chain, &m, origin)?;
+    if rest.is_empty() && !m.is_empty() {
+        return Ok((ParameterSet::with_values(cat, vec![], vec![])?, rates));
+    }
+    Ok((from_mapping(cat, &rest, origin, Some(text))?, rates))
+}
+
+/// [`parse_with_rates`] of a file.
+///
+/// # Errors
+/// [`Error::Io`] for a file that cannot be read; as [`parse_with_rates`].
+pub fn load_with_rates(
+    chain: &Chain,
+    cat: &Catalogue,
+    path: &std::path::Path,
+) -> Result<(ParameterSet, RateErrors)> {
+    let text = crate::error::read_text(path)?;
+    parse_with_rates(chain, cat, &text, &path.display().to_string())
 }
