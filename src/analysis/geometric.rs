@@ -6,7 +6,7 @@
 use crate::error::Result;
 use crate::errors::direct::{Bound, Direct, PoseError};
 use crate::errors::inverse::{self, AllowedErrors, MinNorm, Share};
-use crate::errors::statistical::{self, MonteCarlo, SigmaShape, Statistical};
+use crate::errors::statistical::{self, MonteCarlo, Statistical};
 use crate::errors::{ErrorModel, ParameterSet};
 use crate::tolerance::Allowed;
 use nalgebra::Vector6;
@@ -105,7 +105,7 @@ pub fn geometric_at(
     let mut stat = None;
     let mut mc = None;
     if let Some(allowed) = &opts.allowed {
-        for method in [Share::EqualErrors, Share::EqualEffects, Share::Optimal] {
+        for method in [Share::EQUAL_ERRORS, Share::EQUAL_EFFECTS, Share::Optimal] {
             let entry =
                 match inverse::allowed_errors(&direct.transfer, &units, allowed, method, None) {
                     Ok(r) => AllowedEntry {
@@ -127,7 +127,8 @@ pub fn geometric_at(
             &units,
             allowed,
             opts.probability,
-            &SigmaShape::EqualEffects,
+            crate::tolerance::Method::EqualEffects,
+            None,
             true,
         );
         match s {

@@ -1,6 +1,6 @@
 //! The inverse problem for the mass distribution: from allowed torque errors per joint, the
-//! allowed errors of the inertial (MD-type) parameters, by the two first-order rules of
-//! [`crate::tolerance`] (the seed's inverse model, eq. 38-40, for the MD-type errors).
+//! allowed errors of the inertial (MD-type) parameters, by the one first-order rule of
+//! [`crate::tolerance::share`] (the seed's inverse model, eq. 38-40, for the MD-type errors).
 //!
 //! To first order `|dtau_i| <= sum_k |dtau_i/dp_k| |dp_k|` (exact for mass and inertia errors,
 //! whose torques are linear). With the allowed `|dtau_i| <= T_i`:
@@ -10,8 +10,13 @@
 //!   `c_k`, e.g. [`relative_scales`] (the nominal values: every parameter the same percentage);
 //!   without them the parameters must all have the same unit.
 //! * **equal effects**: every parameter the same share of the torque error,
-//!   `|dp_k| = T_i / (N_i |dtau_i/dp_k|)`, `N_i` the number of parameters that move joint `i`; a
-//!   parameter that does not is *unconstrained* by it.
+//!   `|dp_k| = T_i / (N_i |dtau_i/dp_k|)`, `N_i` the number of parameters that move joint `i`
+//!   ([`crate::tolerance::share::EffectsCount::Acting`]: most parameters never move a given
+//!   joint's torque, see there); a parameter that does not is *unconstrained* by it.
+//!
+//! A sensitivity counts as zero at or below [`crate::tolerance::share::zero_threshold`] of the
+//! largest of its joint's row (relative, and never below the absolute floor, so that a row of
+//! rounding noise constrains nothing).
 //!
 //! For all joints at once, each parameter takes the smallest of its per-joint values. The result
 //! holds at the state it was computed at; along a timed trajectory (issue 11) the smallest over the
@@ -20,11 +25,9 @@
 use super::parameters::InertialParameter;
 use crate::error::{Error, Result};
 use crate::model::Chain;
+use crate::tolerance::share::{EffectsCount, share_row, zero_threshold};
 use crate::tolerance::{JointTolerance, Method};
 use nalgebra::DMatrix;
-
-/// A sensitivity below this times the largest of its joint's row counts as zero.
-pub const ZERO_SENSITIVITY: f64 = 1e-12;
 
 /// Allowed errors of inertial parameters.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -132,36 +135,17 @@ pub fn allowed_inertial_errors(
         .map(|i| {
             let row: Vec<f64> = (0..np).map(|k| sensitivity[(i, k)].abs()).collect();
             let largest = row.iter().copied().fold(0.0, f64::max);
-            let acts = |k: usize| largest > 0.0 && row[k] > ZERO_SENSITIVITY * largest;
-            match method {
-                Method::EqualErrors => {
-                    let sum: f64 = (0..np)
-                        .filter(|&k| acts(k))
-                        .map(|k| scales[k] * row[k])
-                        .sum();
-                    (0..np)
-                        .map(|k| {
-                            if sum > 0.0 {
-                                JointTolerance::Limited(scales[k] * allowed[i] / sum)
-                            } else {
-                                JointTolerance::Unconstrained
-                            }
-                        })
-                        .collect()
-                }
-                Method::EqualEffects => {
-                    let count = (0..np).filter(|&k| acts(k)).count();
-                    (0..np)
-                        .map(|k| {
-                            if acts(k) {
-                                JointTolerance::Limited(allowed[i] / (count as f64 * row[k]))
-                            } else {
-                                JointTolerance::Unconstrained
-                            }
-                        })
-                        .collect()
-                }
-            }
+            let mut out = vec![JointTolerance::Unconstrained; np];
+            share_row(
+                method,
+                EffectsCount::Acting,
+                allowed[i],
+                |k| row[k],
+                |k| scales[k],
+                zero_threshold(largest),
+                &mut out,
+            );
+            out
         })
         .collect();
     let combined = (0..np)

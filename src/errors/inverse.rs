@@ -19,8 +19,9 @@
 use crate::error::{Error, Result};
 use crate::errors::direct::PoseError;
 use crate::errors::params::ParamUnit;
+use crate::tolerance::Allowed;
 use crate::tolerance::allocation::{self, Constraints};
-use crate::tolerance::{Allowed, ZERO_SENSITIVITY};
+use crate::tolerance::share::{EffectsCount, JointTolerance, Method, share_row, zero_threshold};
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector6};
 
 /// Singular values below this fraction of the largest count as zero (rank and pseudo-inverse).
@@ -117,26 +118,36 @@ pub fn min_norm(
     })
 }
 
-/// How allowed errors are shared among the parameters.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
+/// How allowed errors are shared among the parameters: one of the two rules of the one sharing
+/// rule ([`crate::tolerance::share`]), or the largest box
+/// ([`crate::tolerance::allocation::optimal`]), which is an allocation, not a sharing rule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Share {
-    /// The same error for every parameter (or `w_j t` with weights).
-    EqualErrors,
-    /// Every parameter the same first-order effect on each row: `da / (N |E_aj|)`.
-    EqualEffects,
+    /// Equal errors (`w_j t` with weights) or equal effects (`da / (N |E_aj|)`, `N` all the
+    /// parameters: [`crate::tolerance::share::EffectsCount::All`]).
+    Rule(Method),
     /// The largest box of parameter errors ([`crate::tolerance::allocation::optimal`]).
     Optimal,
 }
 
 impl Share {
+    /// Equal errors.
+    pub const EQUAL_ERRORS: Share = Share::Rule(Method::EqualErrors);
+    /// Equal effects.
+    pub const EQUAL_EFFECTS: Share = Share::Rule(Method::EqualEffects);
+
     /// `equal-errors`, `equal-effects` or `optimal`.
     pub fn name(self) -> &'static str {
         match self {
-            Share::EqualErrors => "equal-errors",
-            Share::EqualEffects => "equal-effects",
+            Share::Rule(m) => m.name(),
             Share::Optimal => "optimal",
         }
+    }
+}
+
+impl serde::Serialize for Share {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
@@ -190,7 +201,7 @@ pub fn constraints(e: &Matrix6xX<f64>, allowed: &Allowed) -> Result<Constraints>
 /// let set = ParameterSet::with_values(cat, idx, vec![0.0; 3]).unwrap();
 /// let e = model.transfer(&set, &[0.3, 0.6, -1.2]);
 /// let allowed = Allowed::new(1e-3, 1e-3, 1e-3).unwrap();
-/// let eq = inverse::allowed_errors(&e, &set.units(cat), &allowed, Share::EqualErrors, None).unwrap();
+/// let eq = inverse::allowed_errors(&e, &set.units(cat), &allowed, Share::EQUAL_ERRORS, None).unwrap();
 /// let opt = inverse::allowed_errors(&e, &set.units(cat), &allowed, Share::Optimal, None).unwrap();
 /// assert!(opt.log_volume >= eq.log_volume - 1e-9);
 /// assert!(eq.slacks.iter().chain(&opt.slacks).all(|s| *s >= 0.0));
@@ -204,7 +215,7 @@ pub fn allowed_errors(
 ) -> Result<AllowedErrors> {
     let c = constraints(e, allowed)?;
     let errors: Vec<Option<f64>> = match method {
-        Share::EqualErrors => {
+        Share::Rule(Method::EqualErrors) => {
             let w = match weights {
                 Some(w) => w.to_vec(),
                 None => {
@@ -221,7 +232,7 @@ pub fn allowed_errors(
             allocation::weighted(&c, &w)?.dq
         }
         Share::Optimal => allocation::optimal(&c)?.dq,
-        Share::EqualEffects => equal_effects(&c),
+        Share::Rule(Method::EqualEffects) => equal_effects(&c),
     };
     Ok(AllowedErrors {
         method,
@@ -236,24 +247,32 @@ pub fn mixes(units: &[ParamUnit]) -> bool {
     units.iter().any(|u| u.is_length()) && units.iter().any(|u| !u.is_length())
 }
 
-/// Equal effects for all rows at once: per row `da / (N |A_aj|)` for the parameters that move it,
-/// the smallest over the rows.
+/// Equal effects for all rows at once by the one rule ([`crate::tolerance::share`], over all
+/// `N` parameters, [`EffectsCount::All`]): per row `da / (N |A_aj|)` for the parameters that move
+/// it (above the [`zero_threshold`] of the row's largest coefficient), the smallest over the rows.
 fn equal_effects(c: &Constraints) -> Vec<Option<f64>> {
-    let n = c.dof() as f64;
+    let n = c.dof();
     let on = c.constrained();
-    (0..c.dof())
-        .map(|j| {
-            if !on[j] {
-                return None;
-            }
-            c.rows()
-                .iter()
-                .filter(|r| {
-                    let largest = r.coeffs.iter().fold(0.0f64, |m, v| m.max(*v));
-                    r.coeffs[j] > ZERO_SENSITIVITY * largest
-                })
-                .map(|r| r.allowed / (n * r.coeffs[j]))
-                .reduce(f64::min)
-        })
+    let mut combined = vec![JointTolerance::Unconstrained; n];
+    let mut row_out = vec![JointTolerance::Unconstrained; n];
+    for r in c.rows() {
+        let largest = r.coeffs.iter().fold(0.0f64, |m, v| m.max(*v));
+        share_row(
+            Method::EqualEffects,
+            EffectsCount::All,
+            r.allowed,
+            |j| r.coeffs[j],
+            |_| 1.0,
+            zero_threshold(largest),
+            &mut row_out,
+        );
+        for (t, x) in combined.iter_mut().zip(&row_out) {
+            *t = t.min(*x);
+        }
+    }
+    combined
+        .iter()
+        .zip(&on)
+        .map(|(t, &on)| if on { t.value() } else { None })
         .collect()
 }

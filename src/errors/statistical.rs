@@ -6,8 +6,12 @@
 //! Gaussian with covariance `E diag(sigma^2) E^T` (the probabilistic tolerance volume of Lee and
 //! Woo, 1988). Row `a` has the standard deviation `s_a = sqrt(sum_j E_aj^2 sigma_j^2)` and stays
 //! within `|y_a| <= da_a` with the probability `2 Phi(da_a / s_a) - 1`, exactly (to first order).
-//! The sigmas have a shape `sigma_j = t w_j` ([`SigmaShape`]) and the scale `t` is the largest
-//! that meets the target:
+//! The sigmas have a shape `sigma_j = t w_j`, from the one sharing rule
+//! ([`crate::tolerance::share`]): equal errors, `w_j = 1` (parameters of one kind of unit) or
+//! `w_j` the given weights (scale factors); equal effects, `w_j = 1 / max_a (|E_aj| / da_a)`
+//! (every parameter's largest normalised effect the same: the shape of the equal-effects allowed
+//! errors of [`crate::errors::inverse::allowed_errors`]). The scale `t` is the largest that meets
+//! the target:
 //! - **per row**: every limited row on its own with probability `p`: `da_a / s_a >= z`,
 //!   `z = Phi^-1((1 + p) / 2)` (3.0 for 99.73 %);
 //! - **all rows jointly**: the rows of `y` are correlated and the probability of the box has no
@@ -28,24 +32,12 @@ use crate::error::{Error, Result};
 use crate::errors::direct::exact_error;
 use crate::errors::params::{ParamUnit, ParameterSet};
 use crate::errors::transfer::{ErrorModel, Workspace};
-use crate::tolerance::{Allowed, Row, ZERO_SENSITIVITY};
+use crate::tolerance::{Allowed, Method, Row};
 use nalgebra::Matrix6xX;
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 use rand_pcg::Pcg64Dxsm;
 use rayon::prelude::*;
-
-/// The shape `w` of the standard deviations `sigma_j = t w_j`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum SigmaShape {
-    /// `w_j = 1` (parameters of one kind of unit).
-    Equal,
-    /// `w_j = 1 / max_a (|E_aj| / da_a)`: every parameter's largest normalised effect the same.
-    EqualEffects,
-    /// Given weights, `w_j > 0`.
-    Weights(Vec<f64>),
-}
 
 /// One limited row at the result.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -110,18 +102,21 @@ pub fn normal_quantile(p: f64) -> f64 {
 ///
 /// # Errors
 /// [`Error::InvalidInput`] for `p` outside `(0, 1)`, weights of the wrong length or sign;
-/// [`Error::Tolerance`] for `Equal` over lengths and angles, or when no parameter moves a limited
-/// row.
+/// [`Error::Tolerance`] for equal errors over lengths and angles without weights, or when no
+/// parameter moves a limited row.
+///
+/// `weights` are the scale factors of equal errors (as for the joint tolerances, equal effects
+/// does not use them).
 ///
 /// # Example
 /// One row, two equal parameters: `sigma = da / (3 sqrt 2)` for 99.73 %.
 /// ```
-/// use chainacc::errors::{params::ParamUnit, statistical::{statistical, SigmaShape}};
-/// use chainacc::tolerance::{Allowed, Row};
+/// use chainacc::errors::{params::ParamUnit, statistical::statistical};
+/// use chainacc::tolerance::{Allowed, Method, Row};
 /// use nalgebra::Matrix6xX;
 /// let e = Matrix6xX::from_column_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
 /// let allowed = Allowed::from_rows([(Row::X, 1e-3)]).unwrap();
-/// let s = statistical(&e, &[ParamUnit::Length; 2], &allowed, 0.9973, &SigmaShape::Equal, true).unwrap();
+/// let s = statistical(&e, &[ParamUnit::Length; 2], &allowed, 0.9973, Method::EqualErrors, None, true).unwrap();
 /// approx::assert_relative_eq!(s.sigma[0].unwrap(), 1e-3 / (3.0 * 2f64.sqrt()), max_relative = 1e-3);
 /// // Worst case: 0.5 mm each; 3 sigma = 0.707 mm each.
 /// approx::assert_relative_eq!(s.ratio, 2f64.sqrt(), max_relative = 1e-3);
@@ -131,7 +126,8 @@ pub fn statistical(
     units: &[ParamUnit],
     allowed: &Allowed,
     p: f64,
-    shape: &SigmaShape,
+    method: Method,
+    weights: Option<&[f64]>,
     jointly: bool,
 ) -> Result<Statistical> {
     if !(p > 0.0 && p < 1.0) {
@@ -141,7 +137,7 @@ pub fn statistical(
     }
     let n = e.ncols();
     let rows: Vec<(Row, f64)> = allowed.iter().collect();
-    let (w, moves) = shape_weights(e, units, &rows, shape)?;
+    let (w, moves) = shape_weights(e, units, allowed, &rows, method, weights)?;
     let row_sigma = |a: usize, t: f64| -> f64 {
         (0..n)
             .map(|j| (e[(a, j)] * w[j] * t).powi(2))
@@ -204,26 +200,23 @@ pub fn statistical(
 fn shape_weights(
     e: &Matrix6xX<f64>,
     units: &[ParamUnit],
+    allowed: &Allowed,
     rows: &[(Row, f64)],
-    shape: &SigmaShape,
+    method: Method,
+    weights: Option<&[f64]>,
 ) -> Result<(Vec<f64>, Vec<bool>)> {
     let n = e.ncols();
-    // |E_aj| / da_a, and which parameters move some row.
+    // |E_aj| / da_a; which parameters move some row is the allocation's rule (the coefficients
+    // relative to their row's allowed error, zero at or below ZERO_SENSITIVITY of the largest).
     let norm = |r: &(Row, f64), j: usize| e[(r.0.index(), j)].abs() / r.1;
-    let largest = rows
-        .iter()
-        .flat_map(|r| (0..n).map(move |j| norm(r, j)))
-        .fold(0.0f64, f64::max);
-    let moves: Vec<bool> = (0..n)
-        .map(|j| largest > 0.0 && rows.iter().any(|r| norm(r, j) > ZERO_SENSITIVITY * largest))
-        .collect();
+    let moves = crate::errors::inverse::constraints(e, allowed)?.constrained();
     if !moves.iter().any(|&m| m) {
         return Err(Error::Tolerance(
             "no parameter moves a limited row: there is nothing to tolerance".into(),
         ));
     }
-    let w: Vec<f64> = match shape {
-        SigmaShape::Equal => {
+    let w: Vec<f64> = match (method, weights) {
+        (Method::EqualErrors, None) => {
             if crate::errors::inverse::mixes(units) {
                 return Err(Error::Tolerance(
                     "equal standard deviations over lengths and angles would add m and rad: use \
@@ -233,20 +226,20 @@ fn shape_weights(
             }
             vec![1.0; n]
         }
-        SigmaShape::EqualEffects => (0..n)
+        (Method::EqualEffects, _) => (0..n)
             .map(|j| {
                 let m = rows.iter().map(|r| norm(r, j)).fold(0.0f64, f64::max);
                 if m > 0.0 { 1.0 / m } else { 0.0 }
             })
             .collect(),
-        SigmaShape::Weights(w) => {
+        (Method::EqualErrors, Some(w)) => {
             if w.len() != n || w.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
                 return Err(Error::InvalidInput(format!(
                     "{n} positive weights expected, got {} values",
                     w.len()
                 )));
             }
-            w.clone()
+            w.to_vec()
         }
     };
     let w = w

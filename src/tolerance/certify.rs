@@ -16,7 +16,7 @@
 
 use crate::kinematics::jacobian;
 use crate::model::Chain;
-use crate::tolerance::ZERO_SENSITIVITY_FLOOR;
+use crate::tolerance::share::rounded_to_zero;
 use crate::tolerance::spec::{Allowed, Row};
 use crate::tolerance::worst_case::{ErrorMeasure, WorstCaseOptions, bounds, sampled_error};
 use rayon::prelude::*;
@@ -114,11 +114,11 @@ pub fn certify(
     let first: Vec<f64> = allowed
         .iter()
         .map(|(r, da)| {
-            // Coefficients at rounding level are zero, as for the first-order rules.
+            // Coefficients at rounding level are zero, as for the first-order rule.
             let sum: f64 = (0..chain.dof())
-                .map(|j| jt[(r.index(), j)].abs())
+                .map(|j| rounded_to_zero(jt[(r.index(), j)].abs()))
                 .zip(shape)
-                .filter(|(a, _)| *a > ZERO_SENSITIVITY_FLOOR)
+                .filter(|(a, _)| *a > 0.0)
                 .map(|(a, c)| a * c)
                 .sum();
             if sum > 0.0 { da / sum } else { f64::INFINITY }

@@ -2,18 +2,13 @@
 //!
 //! To first order, the error of a limited row `a` of the tool's pose error (x, y, z of the tool
 //! point, or the rotation about x, y, z; [`crate::tolerance::Row`]) is bounded by
-//! `|da| <= sum_j |d a / d q_j| |dq_j|` (the paper's eq. 5). Two ways to share the allowed `|da|`
-//! among the joints:
-//!
-//! * **equal errors** (the paper's eq. 7 and 16): every joint gets the same error,
-//!   `|dq| = |da| / sum_j |d a / d q_j|`. With per-joint scale factors `c_j`, joint `j` gets
-//!   `c_j t` with `t = |da| / sum_j c_j |d a / d q_j|` (needed when revolute and prismatic joints
-//!   mix, so that rad and m are not added).
-//! * **equal effects**: every joint contributes the same share of the error,
-//!   `|dq_j| = |da| / (n |d a / d q_j|)`, `n` the number of joints. A joint that does not move the
-//!   row is *unconstrained* by it ([`JointTolerance::Unconstrained`]), never an infinite number;
-//!   its share is left unused, so that the other joints' values do not jump where one derivative
-//!   passes through zero along a path.
+//! `|da| <= sum_j |d a / d q_j| |dq_j|` (the paper's eq. 5). The allowed `|da|` is shared among
+//! the joints by the one rule of [`crate::tolerance::share`]: **equal errors** (the paper's eq. 7
+//! and 16, `|dq| = |da| / sum_j |d a / d q_j|`, or `c_j t` with per-joint scale factors, needed
+//! when revolute and prismatic joints mix) or **equal effects** (`|dq_j| = |da| / (n |d a / d
+//! q_j|)`, `n` the number of joints, [`crate::tolerance::share::EffectsCount::All`]: a joint that
+//! does not move the row is unconstrained by it and its share is left unused, so that the other
+//! joints' values do not jump where one derivative passes through zero along a path).
 //!
 //! For all rows at once, each joint takes the smallest of its per-row values.
 //!
@@ -30,101 +25,13 @@
 use crate::error::{Error, Result};
 use crate::kinematics::conditioning::{Conditioning, conditioning};
 use crate::model::Chain;
+use crate::tolerance::share::{EffectsCount, JointTolerance, Method, share_row, zero_threshold};
 use crate::tolerance::spec::{Allowed, Row};
 use nalgebra::Matrix6xX;
-
-/// A derivative smaller than this (m per rad or m per m), relative to the largest one of the
-/// chain's Jacobian, counts as zero: the joint does not move that coordinate.
-pub const ZERO_SENSITIVITY: f64 = 1e-12;
-
-/// A derivative at or below this (m per rad, m per m, or rad per rad), whatever the largest one
-/// is, counts as zero too: a coefficient at rounding level (a tool point on a joint's axis gives
-/// about 1e-17) means the joint does not move that coordinate, so it is unconstrained by it, not
-/// allowed 1e13 rad.
-pub const ZERO_SENSITIVITY_FLOOR: f64 = 1e-12;
-
-/// How the allowed error of a coordinate is shared among the joints.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Method {
-    /// The paper's rule (eq. 16): the same error for every joint.
-    EqualErrors,
-    /// The same first-order effect from every joint.
-    EqualEffects,
-}
-
-impl Method {
-    /// The name used on the command line and in the config: `equal-errors` or `equal-effects`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::EqualErrors => "equal-errors",
-            Method::EqualEffects => "equal-effects",
-        }
-    }
-
-    /// The title of the method in reports: `equal errors (the paper's eq. 16)`, `equal effects`.
-    pub fn title(self) -> &'static str {
-        match self {
-            Method::EqualErrors => "equal errors (the paper's eq. 16)",
-            Method::EqualEffects => "equal effects",
-        }
-    }
-
-    /// The title of the method in figures: `equal errors (eq. 16)`, `equal effects`.
-    pub fn short_title(self) -> &'static str {
-        match self {
-            Method::EqualErrors => "equal errors (eq. 16)",
-            Method::EqualEffects => "equal effects",
-        }
-    }
-
-    /// The method in words, without the reference: `equal errors`, `equal effects`.
-    pub fn words(self) -> &'static str {
-        match self {
-            Method::EqualErrors => "equal errors",
-            Method::EqualEffects => "equal effects",
-        }
-    }
-}
 
 /// One value per joint, held inline up to 8 joints (no heap allocation for the chains that
 /// [`crate::model::kernel`] specialises); read it as a slice.
 pub type PerJoint<T> = smallvec::SmallVec<[T; 8]>;
-
-/// The allowed error of one joint for one axis.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum JointTolerance {
-    /// Allowed |dq_j| (rad or m).
-    Limited(f64),
-    /// The joint does not move this coordinate (to first order): any error is allowed by it.
-    Unconstrained,
-}
-
-impl JointTolerance {
-    /// The value, or `None` when unconstrained.
-    pub fn value(self) -> Option<f64> {
-        match self {
-            JointTolerance::Limited(v) => Some(v),
-            JointTolerance::Unconstrained => None,
-        }
-    }
-
-    /// The smaller of two tolerances; unconstrained is larger than any value.
-    pub fn min(self, other: Self) -> Self {
-        match (self, other) {
-            (JointTolerance::Limited(a), JointTolerance::Limited(b)) => {
-                JointTolerance::Limited(a.min(b))
-            }
-            (JointTolerance::Unconstrained, o) | (o, JointTolerance::Unconstrained) => o,
-        }
-    }
-}
-
-impl serde::Serialize for JointTolerance {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        self.value().serialize(s)
-    }
-}
 
 /// The allowed joint errors for one limited row.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -244,12 +151,9 @@ pub fn joint_tolerances_each(
                 m = m.max(jt[(r, j)].abs());
             }
         }
-        m.max(f64::MIN_POSITIVE)
+        m
     };
-    let zero = [
-        (ZERO_SENSITIVITY * largest_of(0)).max(ZERO_SENSITIVITY_FLOOR),
-        (ZERO_SENSITIVITY * largest_of(3)).max(ZERO_SENSITIVITY_FLOOR),
-    ];
+    let zero = [zero_threshold(largest_of(0)), zero_threshold(largest_of(3))];
     let mut shared: Option<(Conditioning, Option<Conditioning>)> = None;
     let mut out = Vec::with_capacity(methods.len());
     for &method in methods {
@@ -313,32 +217,17 @@ fn row_tolerance(
     scales: Option<&[f64]>,
     method: Method,
 ) -> AxisTolerance {
-    let n = sensitivity.len();
-    let c = |j: usize| scales.map_or(1.0, |s| s[j]);
-    let sum: f64 = sensitivity.iter().enumerate().map(|(j, s)| s * c(j)).sum();
-    let joints = match method {
-        Method::EqualErrors => {
-            if sensitivity.iter().any(|&s| s > zero) {
-                let t = da / sum;
-                (0..n).map(|j| JointTolerance::Limited(c(j) * t)).collect()
-            } else {
-                smallvec::smallvec![JointTolerance::Unconstrained; n]
-            }
-        }
-        Method::EqualEffects => {
-            let nf = n as f64;
-            sensitivity
-                .iter()
-                .map(|&s| {
-                    if s > zero {
-                        JointTolerance::Limited(da / (nf * s))
-                    } else {
-                        JointTolerance::Unconstrained
-                    }
-                })
-                .collect()
-        }
-    };
+    let mut joints: PerJoint<JointTolerance> =
+        smallvec::smallvec![JointTolerance::Unconstrained; sensitivity.len()];
+    let sum = share_row(
+        method,
+        EffectsCount::All,
+        da,
+        |j| sensitivity[j],
+        |j| scales.map_or(1.0, |s| s[j]),
+        zero,
+        &mut joints,
+    );
     AxisTolerance {
         axis: row,
         allowed: da,

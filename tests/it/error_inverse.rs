@@ -4,8 +4,9 @@
 
 use chainacc::errors::identify::{identify, random_configurations};
 use chainacc::errors::inverse::{Share, allowed_errors, min_norm};
-use chainacc::errors::statistical::{SigmaShape, monte_carlo, statistical};
+use chainacc::errors::statistical::{monte_carlo, statistical};
 use chainacc::errors::{ErrorModel, ErrorType, ParameterSet};
+use chainacc::tolerance::Method;
 use chainacc::tolerance::yield_mc::{Distribution, YieldOptions, yield_estimate};
 use chainacc::tolerance::{Allowed, Row};
 use nalgebra::DVector;
@@ -147,7 +148,7 @@ fn allowed_parameter_errors_hold_every_row_and_the_optimum_has_the_largest_box()
     let allowed = Allowed::new(0.5e-3, 0.5e-3, 1e-3).unwrap();
     let units = set.units(model.catalogue());
     let mut volumes = Vec::new();
-    for share in [Share::EqualErrors, Share::EqualEffects, Share::Optimal] {
+    for share in [Share::EQUAL_ERRORS, Share::EQUAL_EFFECTS, Share::Optimal] {
         let a = allowed_errors(&e, &units, &allowed, share, None).unwrap();
         assert!(
             a.slacks.iter().all(|s| *s >= -1e-15),
@@ -167,7 +168,7 @@ fn allowed_parameter_errors_hold_every_row_and_the_optimum_has_the_largest_box()
         &e,
         &mixed.units(model.catalogue()),
         &allowed,
-        Share::EqualErrors,
+        Share::EQUAL_ERRORS,
         None,
     )
     .unwrap_err();
@@ -177,7 +178,7 @@ fn allowed_parameter_errors_hold_every_row_and_the_optimum_has_the_largest_box()
             &e,
             &mixed.units(model.catalogue()),
             &allowed,
-            Share::EqualErrors,
+            Share::EQUAL_ERRORS,
             Some(&[1.0, 0.5])
         )
         .is_ok()
@@ -193,7 +194,16 @@ fn statistical_joint_tolerances_are_checked_by_the_existing_monte_carlo_yield() 
     let e = model.transfer(&set, &q);
     let allowed = Allowed::new(0.0075, 0.0075, 0.0125).unwrap();
     let units = set.units(model.catalogue());
-    let s = statistical(&e, &units, &allowed, 0.9973, &SigmaShape::Equal, true).unwrap();
+    let s = statistical(
+        &e,
+        &units,
+        &allowed,
+        0.9973,
+        Method::EqualErrors,
+        None,
+        true,
+    )
+    .unwrap();
     assert!(s.joint_probability_bound >= 0.9973 - 1e-12);
     // With three joints and three rows at once, 3 sigma is about the worst-case tolerance here
     // (each row is held at 3.3 sigma for 99.73 % of all three at once).
@@ -240,7 +250,7 @@ fn statistical_geometric_tolerances_per_row_hit_the_probability() {
     let units = set.units(model.catalogue());
     // One row: its probability is exactly the target to first order.
     let one = Allowed::from_rows([(Row::Z, 0.2e-3)]).unwrap();
-    let s = statistical(&e, &units, &one, 0.9973, &SigmaShape::EqualEffects, false).unwrap();
+    let s = statistical(&e, &units, &one, 0.9973, Method::EqualEffects, None, false).unwrap();
     approx::assert_relative_eq!(s.rows[0].probability, 0.9973, epsilon = 1e-9);
     approx::assert_relative_eq!(s.z, 3.0, epsilon = 1e-3);
     let sigma: Vec<f64> = s.sigma.iter().map(|v| v.unwrap_or(0.0)).collect();
@@ -252,7 +262,7 @@ fn statistical_geometric_tolerances_per_row_hit_the_probability() {
     );
     // Several rows jointly: at least the target (Sidak).
     let all = Allowed::new(0.2e-3, 0.2e-3, 0.2e-3).unwrap();
-    let s = statistical(&e, &units, &all, 0.99, &SigmaShape::EqualEffects, true).unwrap();
+    let s = statistical(&e, &units, &all, 0.99, Method::EqualEffects, None, true).unwrap();
     let sigma: Vec<f64> = s.sigma.iter().map(|v| v.unwrap_or(0.0)).collect();
     let mc = monte_carlo(&model, &set, &q, &sigma, &all, 100_000, 12).unwrap();
     assert!(

@@ -11,10 +11,8 @@ use crate::kinematics::ik::{self, Target};
 use crate::model::Chain;
 use crate::model::kernel::{Kernel, MAX_COORDINATES};
 use crate::tolerance::point::point_conditioning;
-use crate::tolerance::{
-    Allowed, JointTolerance, Method, ZERO_SENSITIVITY, ZERO_SENSITIVITY_FLOOR, check_scales,
-    mixed_units_error,
-};
+use crate::tolerance::share::{EffectsCount, share_row, zero_threshold};
+use crate::tolerance::{Allowed, JointTolerance, Method, check_scales, mixed_units_error};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -176,7 +174,8 @@ fn evaluate(
 }
 
 /// The combined allowed joint errors of [`crate::tolerance::joint_tolerances`] (any limited rows,
-/// either method), from the fused tool Jacobian, without allocation.
+/// either method: the one rule of [`crate::tolerance::share`], its zero threshold per kind of
+/// row), from the fused tool Jacobian, without allocation.
 fn tolerances(
     fj: &FrameJacobian,
     allowed: &Allowed,
@@ -191,34 +190,25 @@ fn tolerances(
             largest[r / 3] = largest[r / 3].max(v.abs());
         }
     }
-    let zero =
-        largest.map(|l| (ZERO_SENSITIVITY * l.max(f64::MIN_POSITIVE)).max(ZERO_SENSITIVITY_FLOOR));
+    let zero = largest.map(zero_threshold);
     let mut combined = [JointTolerance::Unconstrained; MAX_COORDINATES];
+    let mut row_out = [JointTolerance::Unconstrained; MAX_COORDINATES];
     for (row, da) in allowed.iter() {
         let r = row.index();
-        let z = zero[usize::from(row.is_angular())];
-        let mut sum = 0.0;
-        let mut any = false;
-        for (c, s) in cols.iter().zip(scales).take(n) {
-            let v = c[r].abs();
-            sum += v * s;
-            any |= v > z;
-        }
-        for (j, t) in combined.iter_mut().enumerate().take(n) {
-            let v = c_abs(&cols, j, r);
-            let this = match method {
-                Method::EqualErrors if any => JointTolerance::Limited(scales[j] * (da / sum)),
-                Method::EqualEffects if v > z => JointTolerance::Limited(da / (n as f64 * v)),
-                _ => JointTolerance::Unconstrained,
-            };
-            *t = t.min(this);
+        share_row(
+            method,
+            EffectsCount::All,
+            da,
+            |j| cols[j][r].abs(),
+            |j| scales[j],
+            zero[usize::from(row.is_angular())],
+            &mut row_out[..n],
+        );
+        for (t, x) in combined.iter_mut().zip(&row_out).take(n) {
+            *t = t.min(*x);
         }
     }
     combined
-}
-
-fn c_abs(cols: &[[f64; 6]; MAX_COORDINATES], j: usize, r: usize) -> f64 {
-    cols[j][r].abs()
 }
 
 /// The cells of a Cartesian grid: rows along x. The first cell of every row is reached by a

@@ -3,8 +3,8 @@
 //! any row.
 
 use crate::error::{Error, Result};
+use crate::tolerance::share::{ZERO_SENSITIVITY, rounded_to_zero};
 use crate::tolerance::spec::{Allowed, Row as Limit};
-use crate::tolerance::{ZERO_SENSITIVITY, ZERO_SENSITIVITY_FLOOR};
 use nalgebra::{Matrix3xX, Matrix6xX};
 
 /// One constraint row: `sum_j coeffs_j dq_j <= allowed`.
@@ -219,7 +219,8 @@ impl Constraints {
     /// For each joint, whether it appears in some row (a coefficient above
     /// [`ZERO_SENSITIVITY`] times the largest, each coefficient divided by its row's allowed
     /// value). Joints that appear in no row are unconstrained. (Rows built from a Jacobian have
-    /// their rounding-level coefficients, at most [`ZERO_SENSITIVITY_FLOOR`], set to zero.)
+    /// their rounding-level coefficients, at most [`crate::tolerance::ZERO_SENSITIVITY_FLOOR`],
+    /// set to zero by [`crate::tolerance::share::rounded_to_zero`].)
     pub fn constrained(&self) -> Vec<bool> {
         let norm = |r: &Row, j: usize| r.coeffs[j] / r.allowed;
         let largest = self
@@ -258,14 +259,5 @@ impl Constraints {
             )));
         }
         Ok(())
-    }
-}
-
-/// A Jacobian coefficient at rounding level ([`ZERO_SENSITIVITY_FLOOR`]) is zero.
-fn rounded_to_zero(v: f64) -> f64 {
-    if v.abs() > ZERO_SENSITIVITY_FLOOR {
-        v
-    } else {
-        0.0
     }
 }
