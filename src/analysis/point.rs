@@ -13,7 +13,7 @@ use crate::tolerance::allocation::{self, Comparison, Constraints};
 use crate::tolerance::certify::{self, Certified, CertifyOptions};
 use crate::tolerance::verify::{self, CornerTable};
 use crate::tolerance::yield_mc::{self, YieldOptions};
-use crate::tolerance::{self, Allowed, JointTolerance, Method, SINGULAR_VALUE_FLOOR, Tolerances};
+use crate::tolerance::{self, Allowed, JointTolerance, Method, Tolerances};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -181,12 +181,7 @@ pub fn family_dimension(chain: &Chain, q: &[f64], pose: bool) -> usize {
     let n = chain.dof();
     let rank = if pose {
         let j = jacobian::space(chain, q);
-        let svd = j.svd(false, false);
-        let big = svd.singular_values.max();
-        svd.singular_values
-            .iter()
-            .filter(|&&s| s > (1e-9 * big).max(SINGULAR_VALUE_FLOOR))
-            .count()
+        crate::kinematics::conditioning::rank(j.svd(false, false).singular_values.as_slice())
     } else {
         tolerance::conditioning(&jacobian::point(chain, q)).map_or(0, |k| k.rank)
     };

@@ -32,6 +32,41 @@ pub const IMMOBILE_TOLERANCE: f64 = 1e-9;
 /// tolerances of 1e13 rad. A picometre per radian is far below any arm's motion.
 pub const SINGULAR_VALUE_FLOOR: f64 = 1e-12;
 
+/// The value at or below which a singular value counts as zero when the largest one is `largest`:
+/// `max(IMMOBILE_TOLERANCE largest, SINGULAR_VALUE_FLOOR)` (relative, and never below the
+/// absolute floor). The one rule of rank for the Jacobians: [`rank`], [`conditioning`], the
+/// allocation-free [`crate::tolerance::point::point_conditioning`], the minimum-norm
+/// [`crate::kinematics::motion::pseudo_inverse`] and the solution families of
+/// [`crate::analysis::family_dimension`].
+///
+/// # Example
+/// ```
+/// use chainacc::kinematics::conditioning::{zero_singular_value, SINGULAR_VALUE_FLOOR};
+/// assert_eq!(zero_singular_value(2.0), 2e-9);
+/// assert_eq!(zero_singular_value(1e-16), SINGULAR_VALUE_FLOOR);
+/// ```
+#[inline]
+pub fn zero_singular_value(largest: f64) -> f64 {
+    (IMMOBILE_TOLERANCE * largest).max(SINGULAR_VALUE_FLOOR)
+}
+
+/// The numerical rank of a matrix from its singular values (any order, non-negative): how many are
+/// above [`zero_singular_value`] of the largest. 0 for a matrix of rounding noise.
+///
+/// # Example
+/// ```
+/// use chainacc::kinematics::conditioning::rank;
+/// assert_eq!(rank(&[4.9, 0.7, 3e-10]), 2); // 3e-10 < 1e-9 * 4.9
+/// assert_eq!(rank(&[2e-17, 1e-17, 0.0]), 0); // only rounding noise
+/// assert_eq!(rank(&[]), 0);
+/// ```
+#[inline]
+pub fn rank(singular_values: &[f64]) -> usize {
+    let largest = singular_values.iter().fold(0.0f64, |m, &s| m.max(s));
+    let zero = zero_singular_value(largest);
+    singular_values.iter().filter(|&&s| s > zero).count()
+}
+
 /// The conditioning of the 3 x n tool-point Jacobian `J_p` at one configuration, from its SVD.
 ///
 /// Computed on `J_p` as it is (m per rad, or m per m): for a chain that mixes revolute and
@@ -43,7 +78,7 @@ pub struct Conditioning {
     /// when the chain has fewer than 3 joints.
     pub singular_values: [f64; 3],
     /// The number of singular values above [`IMMOBILE_TOLERANCE`] times the largest and above
-    /// [`SINGULAR_VALUE_FLOOR`] (0 when the tool point does not move at all).
+    /// [`SINGULAR_VALUE_FLOOR`] ([`rank`]; 0 when the tool point does not move at all).
     pub rank: usize,
     /// `sigma_max / sigma_min`; `None` when the rank is below 3 (never infinite or NaN).
     pub condition_number: Option<f64>,
@@ -94,8 +129,7 @@ pub fn conditioning(jp: &Matrix3xX<f64>) -> Result<Conditioning> {
     let (sv, u) = svd_3xn(jp).ok_or_else(|| {
         Error::InvalidInput("the SVD of the tool-point Jacobian did not converge".into())
     })?;
-    let zero = (IMMOBILE_TOLERANCE * sv[0]).max(SINGULAR_VALUE_FLOOR);
-    let rank = sv.iter().filter(|&&s| s > zero).count();
+    let rank = rank(&sv);
     let signed = |k: usize| -> [f64; 3] {
         let c = u.column(k);
         let big = c

@@ -31,7 +31,7 @@
 //! The timing of a path from limits on these rates is [`crate::kinematics::schedule`].
 
 use crate::error::{Error, Result};
-use crate::kinematics::conditioning::IMMOBILE_TOLERANCE;
+use crate::kinematics::conditioning::zero_singular_value;
 use crate::kinematics::ik::{self, IkOptions, IkSolution, Target};
 use crate::kinematics::jacobian;
 use crate::kinematics::trajectory::{PathGeometry, PathPoint};
@@ -50,12 +50,15 @@ pub fn uses_minimum_norm(chain: &Chain) -> bool {
 }
 
 /// The minimum-norm inverse (pseudo-inverse, n x 3) of the tool-point Jacobian, from its SVD;
-/// singular values below [`IMMOBILE_TOLERANCE`] times the largest count as zero.
+/// singular values at or below [`zero_singular_value`] of the largest
+/// ([`crate::kinematics::conditioning::IMMOBILE_TOLERANCE`] times it, and at least the absolute
+/// [`crate::kinematics::conditioning::SINGULAR_VALUE_FLOOR`]) count as zero, as for
+/// [`crate::kinematics::conditioning::rank`].
 pub fn pseudo_inverse(jp: &Matrix3xX<f64>) -> DMatrix<f64> {
     let m = DMatrix::from_column_slice(3, jp.ncols(), jp.as_slice());
     let svd = m.svd(true, true);
     let largest = svd.singular_values.iter().fold(0.0f64, |a, &b| a.max(b));
-    svd.pseudo_inverse(IMMOBILE_TOLERANCE * largest)
+    svd.pseudo_inverse(zero_singular_value(largest))
         .unwrap_or_else(|_| DMatrix::zeros(jp.ncols(), 3))
 }
 

@@ -8,11 +8,11 @@
 //! equals the general one to about 1e-15), so trajectories, maps and batches can run it per point
 //! and build the full [`crate::tolerance::Tolerances`] only for what they report.
 
+use crate::kinematics::conditioning::rank;
 use crate::kinematics::fused::{FrameJacobian, PointJacobian};
 use crate::model::kernel::MAX_COORDINATES;
-use crate::tolerance::{
-    IMMOBILE_TOLERANCE, JointTolerance, NEAR_SINGULAR_CONDITION, ZERO_SENSITIVITY,
-};
+use crate::tolerance::NEAR_SINGULAR_CONDITION;
+use crate::tolerance::share::{EffectsCount, JointTolerance, Method, share_row, zero_threshold};
 use nalgebra::{Matrix3, Vector3};
 
 /// The allowed joint errors by equal errors at one configuration, for the rows x, y, z.
@@ -40,8 +40,10 @@ pub struct PointTolerances {
 ///   here (the hot path): [`crate::tolerance::check_scales`] them once.
 ///
 /// # Behavior
-/// As [`crate::tolerance::joint_tolerances`]: a row that no joint moves (every `|d a / d q_j|`
-/// below [`ZERO_SENSITIVITY`] times the largest entry of the 3 x n Jacobian) leaves every joint
+/// The rule of [`crate::tolerance::share`], as [`crate::tolerance::joint_tolerances`] runs it: a
+/// row that no joint moves (every `|d a / d q_j|` at or below the
+/// [`crate::tolerance::share::zero_threshold`] of the largest entry of the 3 x n Jacobian, which
+/// is never below the absolute [`crate::tolerance::ZERO_SENSITIVITY_FLOOR`]) leaves every joint
 /// [`JointTolerance::Unconstrained`].
 ///
 /// # Performance
@@ -90,8 +92,8 @@ pub fn equal_errors_at(
 
 /// Eq. 16 on the columns `cols` (the first `n`) of a tool-point Jacobian at `point`.
 ///
-/// Every row's sum and largest entry come from one pass; the combined tolerance of joint `j` is
-/// `c_j min_a t_a` (the same number as `min_a c_j t_a`: rounding is monotone).
+/// The zero threshold comes from the largest entry of the three rows; each row is then shared by
+/// [`share_row`], and the combined tolerance of joint `j` is `min_a c_j t_a`.
 #[inline]
 fn equal_errors_of(
     point: Vector3<f64>,
@@ -100,42 +102,29 @@ fn equal_errors_of(
     allowed: [f64; 3],
     scales: Option<&[f64]>,
 ) -> PointTolerances {
-    let mut sums = [0.0; 3];
-    let mut row_max = [0.0f64; 3];
-    for (j, c) in cols.iter().enumerate().take(n) {
-        let cj = scales.map_or(1.0, |s| s[j]);
-        for a in 0..3 {
-            let s = c[a].abs();
-            sums[a] += s * cj;
-            row_max[a] = row_max[a].max(s);
+    let mut largest = 0.0f64;
+    for c in cols.iter().take(n) {
+        for v in c {
+            largest = largest.max(v.abs());
         }
     }
-    let largest = row_max[0]
-        .max(row_max[1])
-        .max(row_max[2])
-        .max(f64::MIN_POSITIVE);
-    let zero = ZERO_SENSITIVITY * largest;
+    let zero = zero_threshold(largest);
+    let scale = |j: usize| scales.map_or(1.0, |s| s[j]);
+    let mut sums = [0.0; 3];
     let mut axes = [[JointTolerance::Unconstrained; MAX_COORDINATES]; 3];
     let mut combined = [JointTolerance::Unconstrained; MAX_COORDINATES];
-    let mut smallest: Option<f64> = None;
     for a in 0..3 {
-        if row_max[a] <= zero {
-            continue;
-        }
-        let t = allowed[a] / sums[a];
-        smallest = Some(smallest.map_or(t, |m| m.min(t)));
-        match scales {
-            None => axes[a][..n].fill(JointTolerance::Limited(t)),
-            Some(sc) => {
-                for (x, c) in axes[a].iter_mut().zip(sc).take(n) {
-                    *x = JointTolerance::Limited(c * t);
-                }
-            }
-        }
-    }
-    if let Some(t) = smallest {
-        for (j, x) in combined.iter_mut().enumerate().take(n) {
-            *x = JointTolerance::Limited(scales.map_or(1.0, |s| s[j]) * t);
+        sums[a] = share_row(
+            Method::EqualErrors,
+            EffectsCount::All,
+            allowed[a],
+            |j| cols[j][a].abs(),
+            scale,
+            zero,
+            &mut axes[a][..n],
+        );
+        for (t, x) in combined.iter_mut().zip(&axes[a]).take(n) {
+            *t = t.min(*x);
         }
     }
     PointTolerances {
@@ -152,7 +141,9 @@ fn equal_errors_of(
 pub struct PointConditioning {
     /// The singular values, largest first (m per rad or m per m); zeros for fewer than 3 joints.
     pub singular_values: [f64; 3],
-    /// The number above [`IMMOBILE_TOLERANCE`] times the largest.
+    /// The number above [`crate::tolerance::IMMOBILE_TOLERANCE`] times the largest and above
+    /// [`crate::tolerance::SINGULAR_VALUE_FLOOR`] (the one rule,
+    /// [`crate::kinematics::conditioning::rank`]).
     pub rank: usize,
     /// `sigma_max / sigma_min`, `None` below rank 3.
     pub condition_number: Option<f64>,
@@ -214,12 +205,7 @@ pub fn point_conditioning(fj: &FrameJacobian) -> PointConditioning {
     let mut sv = l.singular_values();
     sv.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
     let sv = [sv[0], sv[1], sv[2]];
-    let zero = IMMOBILE_TOLERANCE * sv[0];
-    let rank = if sv[0] > 0.0 {
-        sv.iter().filter(|&&s| s > zero).count()
-    } else {
-        0
-    };
+    let rank = rank(&sv);
     let condition_number = (rank == 3).then(|| sv[0] / sv[2]);
     PointConditioning {
         singular_values: sv,
