@@ -37,6 +37,7 @@ mod map_html;
 mod mimic;
 mod motion;
 mod motion_errors;
+mod one_sharing_rule;
 mod orientation;
 mod paper_rrr;
 mod pinocchio_reference;
