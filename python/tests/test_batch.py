@@ -20,15 +20,21 @@ def random_q(chain, m, seed=1):
 def test_batch_equals_single_calls(robot, request):
     chain = request.getfixturevalue(robot)
     Q = random_q(chain, 40)
+    # Poses, tool and tool-point Jacobians come from the library's batch path (the fused kernels),
+    # the single calls from the general kernel: equal to rounding. Space and body Jacobians are the
+    # general kernel's in both.
     T = chain.fk_batch(Q)
     assert T.shape == (40, 4, 4) and T.dtype == np.float64
     for i, q in enumerate(Q):
-        np.testing.assert_array_equal(T[i], chain.fk(q))
+        np.testing.assert_allclose(T[i], chain.fk(q), rtol=1e-14, atol=1e-14)
     for kind, rows in [("space", 6), ("body", 6), ("point", 3), ("tool", 6)]:
         J = chain.jacobian_batch(Q, kind)
         assert J.shape == (40, rows, chain.dof)
         for i, q in enumerate(Q):
-            np.testing.assert_array_equal(J[i], chain.jacobian(q, kind))
+            if kind in ("space", "body"):
+                np.testing.assert_array_equal(J[i], chain.jacobian(q, kind))
+            else:
+                np.testing.assert_allclose(J[i], chain.jacobian(q, kind), rtol=1e-14, atol=1e-14)
     np.testing.assert_array_equal(chain.jacobian_batch(Q), chain.jacobian_batch(Q, "space"))
     allowed = {"x": 1e-3, "y": 1e-3, "z": 2e-3, "rz": 1e-3}
     for method in ["equal-errors", "equal-effects"]:
@@ -36,7 +42,9 @@ def test_batch_equals_single_calls(robot, request):
         assert D.shape == (40, chain.dof)
         for i, q in enumerate(Q):
             single = [np.nan if v is None else v for v in chain.tolerances(q, allowed, method).combined]
-            np.testing.assert_array_equal(D[i], single)
+            # A ratio of sums of Jacobian entries (equal effects: of one small entry), so a
+            # rounding-level difference of an entry shows relative to that entry.
+            np.testing.assert_allclose(D[i], single, rtol=1e-12, atol=0)
 
 
 def test_unconstrained_is_nan(rrr, q0):
@@ -48,7 +56,7 @@ def test_scales_and_lists(rrr, q0):
     Q = [list(q0), list(q0)]
     D = rrr.tolerances_batch(Q, ALLOWED, scales=[1.0, 2.0, 1.0])
     single = rrr.tolerances(q0, ALLOWED, scales=[1.0, 2.0, 1.0]).combined
-    np.testing.assert_array_equal(D[1], single)
+    np.testing.assert_allclose(D[1], single, rtol=1e-14, atol=0)
     assert abs(D[0, 1] / D[0, 0] - 2.0) < 1e-12
 
 
