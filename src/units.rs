@@ -202,6 +202,33 @@ impl Quantity {
             Err(Error::InvalidInput(format!("{what}: {self} is not finite")))
         }
     }
+
+    /// An angle in rad: a bare number in `bare` units (degrees on a command line with `--deg`), a
+    /// number with a unit converted as [`Quantity::to_si`] does.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] starting with `what`, for a unit that is not an angle or a value
+    /// that is not finite.
+    ///
+    /// # Example
+    /// ```
+    /// use chainacc::units::{AngleUnit, Quantity};
+    /// let q = Quantity::parse("90").unwrap();
+    /// approx::assert_relative_eq!(q.angle(AngleUnit::Deg, "x").unwrap(), std::f64::consts::FRAC_PI_2);
+    /// assert_eq!(q.angle(AngleUnit::Rad, "x").unwrap(), 90.0);
+    /// ```
+    pub fn angle(&self, bare: AngleUnit, what: &str) -> Result<f64> {
+        if self.unit.is_none() && bare == AngleUnit::Deg {
+            let v = self.value.to_radians();
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(Error::InvalidInput(format!("{what}: {self} is not finite")))
+            }
+        } else {
+            self.to_si(Dimension::Angle, what)
+        }
+    }
 }
 
 impl std::fmt::Display for Quantity {

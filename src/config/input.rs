@@ -57,18 +57,9 @@ pub fn same_units(values: &[Quantity], text: &str, what: &str) -> Result<()> {
     Ok(())
 }
 
-/// An angle in rad: bare numbers in `bare` units.
+/// An angle in rad: bare numbers in `bare` units ([`Quantity::angle`]).
 pub fn angle(q: &Quantity, bare: AngleUnit, what: &str) -> Result<f64> {
-    if q.unit.is_none() && bare == AngleUnit::Deg {
-        let v = q.value.to_radians();
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(Error::InvalidInput(format!("{what}: {q} is not finite")))
-        }
-    } else {
-        q.to_si(Dimension::Angle, what)
-    }
+    q.angle(bare, what)
 }
 
 /// A joint vector of `chain` (rad or m by each joint's kind): one value per joint.

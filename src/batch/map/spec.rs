@@ -2,7 +2,6 @@
 //! tool-point targets), parsed from the command line's `NAME=LO:HI:N` axes, and the [`Shard`] of
 //! its cells one run computes.
 
-use crate::config::input;
 use crate::error::{Error, Result};
 use crate::model::Chain;
 use crate::units::{AngleUnit, Dimension, Quantity};
@@ -121,7 +120,7 @@ pub fn parse_axes(
             let q = Quantity::parse(t).map_err(|e| bad(format!("axis '{key}': {e}")))?;
             let w = format!("{what} (axis '{key}')");
             match dim {
-                Dimension::Angle => input::angle(&q, bare, &w),
+                Dimension::Angle => q.angle(bare, &w),
                 d => q.to_si(d, &w),
             }
         };
