@@ -1,8 +1,10 @@
 //! Every IK branch side by side: each branch's allowed errors at a point or along a whole
 //! trajectory, and the branch that allows the largest box.
 
-use crate::analysis::point::certified;
+use crate::analysis::path_stats::LARGE_STEP;
+use crate::analysis::point::{certified, family_dimension};
 use crate::analysis::result::BranchSummary;
+use crate::analysis::samples::{BLOCK, targets_of};
 use crate::analysis::settings::Settings;
 use crate::error::Result;
 use crate::kinematics::ik::{self, IkSolution, Target};
@@ -12,10 +14,6 @@ use crate::model::Chain;
 use crate::tolerance::{self, JointTolerance};
 use nalgebra::Matrix6xX;
 use rayon::prelude::*;
-
-/// A joint step between consecutive samples above this (rad or m) is reported as a possible
-/// branch switch or near-singular passage.
-pub const LARGE_STEP: f64 = 0.35;
 
 /// The allowed errors of one branch along `path` (one configuration for a point): per method, the
 /// smallest all-axes value of each joint over the path.
@@ -201,7 +199,7 @@ pub(crate) fn every_branch(
     settings: &Settings,
 ) -> Result<Vec<BranchSummary>> {
     let start = trajectory::sample_range(path, samples, 0..1)?;
-    let target = crate::analysis::trajectory::targets_of(&start)[0];
+    let target = targets_of(&start)[0];
     let first = ik::solve_all(chain, &Target::Position(target), &settings.ik)?;
     // In branch order, the first error in that order.
     let runs: Vec<Result<BranchSummary>> = first
@@ -240,10 +238,10 @@ fn follow_branch(
     let mut error = None;
     let mut prev: Option<IkSolution> = None;
     let mut q0 = None;
-    for start in (0..samples).step_by(crate::analysis::stream::BLOCK) {
-        let range = start..(start + crate::analysis::stream::BLOCK).min(samples);
+    for start in (0..samples).step_by(BLOCK) {
+        let range = start..(start + BLOCK).min(samples);
         let waypoints = trajectory::sample_range(path, samples, range)?;
-        let targets = crate::analysis::trajectory::targets_of(&waypoints);
+        let targets = targets_of(&waypoints);
         let sols = match trajectory::follow_from(
             chain,
             &targets,
@@ -342,7 +340,7 @@ pub fn at_target(
     };
     let family_dimension = all
         .iter()
-        .map(|b| crate::analysis::family_dimension(chain, &b.q, pose))
+        .map(|b| family_dimension(chain, &b.q, pose))
         .min()
         .unwrap_or(0);
     Ok(TargetBranches {

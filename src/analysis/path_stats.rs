@@ -1,8 +1,8 @@
 //! What the warnings and the conditioning line of a trajectory say, gathered sample by sample in
-//! path order, so that a streamed trajectory (whose samples are not all kept) reports exactly what
-//! one held in memory does.
+//! path order (a running reduction: they cover every sample, kept or not).
 
-use crate::analysis::branches::LARGE_STEP;
+pub use crate::analysis::result::PathConditioning;
+
 use crate::analysis::point::shortfall;
 use crate::analysis::result::{Sample, Shortfall};
 use crate::analysis::settings::PathKind;
@@ -11,21 +11,9 @@ use crate::tolerance::NEAR_SINGULAR_CONDITION;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-/// The Jacobian's conditioning along a whole trajectory (every sample, kept or not).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct PathConditioning {
-    /// Samples seen.
-    pub samples: usize,
-    /// Samples where the condition number is undefined (rank below 3).
-    pub rank_deficient: usize,
-    /// The path length `s` (m) of the first of those.
-    pub first_rank_deficient_s: Option<f64>,
-    /// The largest finite condition number and the path length (m) where it occurs (the last
-    /// sample, on a tie).
-    pub largest: Option<(f64, f64)>,
-    /// The sample index of `largest`.
-    pub largest_sample: Option<usize>,
-}
+/// A joint step between consecutive samples above this (rad or m) is reported as a possible
+/// branch switch or near-singular passage.
+pub const LARGE_STEP: f64 = 0.35;
 
 /// The reductions of a trajectory's samples that its warnings and conditioning line need.
 #[derive(Debug, Clone, Default)]

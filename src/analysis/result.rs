@@ -2,6 +2,11 @@
 //! figures, HTML). SI units throughout (m, rad; prismatic joint values in m).
 
 use crate::analysis::geometric::{GeometricResult, GeometricSample};
+use crate::analysis::motion_errors::Part;
+use crate::analysis::turning::Turning;
+use crate::dynamics::allowed_inertial::AllowedInertialReport;
+use crate::dynamics::inertial_errors::TorqueErrors;
+use crate::errors::rate_inverse::{Level, RateTolerances};
 use crate::kinematics::ik::IkSolution;
 use crate::kinematics::motion::ToolMotion;
 use crate::kinematics::timing::TimingSpec;
@@ -38,7 +43,7 @@ pub struct Analysis {
     /// With `dynamics:`: the torques and their errors at the points and along the timed
     /// trajectories.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub dynamics: Option<crate::analysis::dynamic::DynamicsAnalysis>,
+    pub dynamics: Option<DynamicsAnalysis>,
 }
 
 /// What the report says about the chain.
@@ -258,17 +263,17 @@ pub struct Sample {
     pub motion: Option<Box<SampleMotion>>,
     /// With `timing:` and `geometric_errors:`: the velocity and acceleration errors (eq. 57).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub motion_errors: Option<Box<crate::analysis::trajectory_errors::SampleMotionErrors>>,
+    pub motion_errors: Option<Box<SampleMotionErrors>>,
     /// With `timing:` and `geometric_errors.allowed_velocity` (or `allowed_acceleration`): the
     /// allowed joint-rate (and joint-acceleration) errors at this sample.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub allowed_rates: Option<Box<crate::analysis::trajectory_errors::SampleRates>>,
-    /// With `timing:` and `dynamics:`, on a streamed trajectory only: the torques at this sample,
-    /// from when its block is computed until they are written and reduced (and for a kept sample
-    /// until [`crate::analysis::dynamic::kept_torques`] gathers them). Not in the JSON: the
-    /// torques are reported in [`crate::analysis::dynamic::DynamicsAnalysis`].
+    pub allowed_rates: Option<Box<SampleRates>>,
+    /// With `timing:` and `dynamics:`: the torques at this sample, from when its block is
+    /// computed until they are written and reduced (and for a kept sample until
+    /// [`crate::analysis::dynamic::kept_torques`] gathers them). Not in the JSON: the torques are
+    /// reported in [`DynamicsAnalysis`].
     #[serde(skip)]
-    pub torques: Option<Box<crate::analysis::dynamic::StateTorques>>,
+    pub torques: Option<Box<StateTorques>>,
 }
 
 /// The motion at one sample of a timed trajectory (SI units, base axes).
@@ -352,9 +357,9 @@ pub struct TrajectoryAnalysis {
     /// How many samples the trajectory has (every one is a row of its CSV).
     pub samples_total: usize,
     /// How many of them `samples` holds: all of them, up to
-    /// [`crate::analysis::stream::KEPT_SAMPLES`]; for a longer (streamed) trajectory a bounded
-    /// set: evenly spaced samples plus those holding the extremes of every plotted quantity
-    /// ([`crate::analysis::stream`]).
+    /// [`crate::analysis::kept::KEPT_SAMPLES`]; for a longer trajectory a bounded set: evenly
+    /// spaced samples plus those holding the extremes of every plotted quantity
+    /// ([`crate::analysis::kept`]).
     pub samples_kept: usize,
     /// The samples kept, in path order (each with its `index`).
     pub samples: Vec<Sample>,
@@ -372,27 +377,220 @@ pub struct TrajectoryAnalysis {
     /// With `geometric_errors:`: the turning values (eq. 58) of every error component along the
     /// path (pose; with `timing:` also velocity and acceleration).
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub turning: Vec<crate::analysis::turning::Turning>,
+    pub turning: Vec<Turning>,
     /// With `geometric_errors.allowed_velocity` (or `allowed_acceleration`) on a timed
     /// trajectory: per level and rule, the smallest allowed joint-rate (or joint-acceleration)
     /// error of each joint along the path, and where.
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub rate_minima: Vec<crate::analysis::trajectory_errors::RateMinimum>,
+    pub rate_minima: Vec<RateMinimum>,
     /// The Jacobian's conditioning over every sample (kept or not).
     #[serde(skip)]
-    pub conditioning: crate::analysis::path_stats::PathConditioning,
+    pub conditioning: PathConditioning,
 }
 
 impl TrajectoryAnalysis {
-    /// Whether `samples` holds only some of the samples (a streamed trajectory).
+    /// Whether `samples` holds only some of the samples (a long trajectory, whose per-sample CSV
+    /// files were written while it was analysed).
     pub fn reduced(&self) -> bool {
         self.samples_kept < self.samples_total
     }
 
     /// Sample `index` of the trajectory (by [`Sample::index`]), if it is kept (every sample is,
-    /// unless the trajectory was streamed).
+    /// unless the trajectory is [`Self::reduced`]).
     pub fn sample(&self, index: usize) -> Option<&Sample> {
         let k = self.samples.partition_point(|s| s.index < index);
         self.samples.get(k).filter(|s| s.index == index)
+    }
+}
+
+/// The Jacobian's conditioning along a whole trajectory (every sample, kept or not).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PathConditioning {
+    /// Samples seen.
+    pub samples: usize,
+    /// Samples where the condition number is undefined (rank below 3).
+    pub rank_deficient: usize,
+    /// The path length `s` (m) of the first of those.
+    pub first_rank_deficient_s: Option<f64>,
+    /// The largest finite condition number and the path length (m) where it occurs (the last
+    /// sample, on a tie).
+    pub largest: Option<(f64, f64)>,
+    /// The sample index of `largest`.
+    pub largest_sample: Option<usize>,
+}
+
+/// The velocity and acceleration errors at one sample (first order, base axes): signed, worst
+/// case and RSS, each per axis.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SampleMotionErrors {
+    /// `E_va e` of the velocity `[v; w]` (m/s, rad/s).
+    pub velocity: Part,
+    /// Its worst case `sum_j |E_ij| |e_j|`.
+    pub velocity_worst_case: Part,
+    /// `E_va e` of the acceleration `[a; alpha]` (m/s^2, rad/s^2).
+    pub acceleration: Part,
+    /// Its worst case.
+    pub acceleration_worst_case: Part,
+    /// The RSS `sqrt(sum_j (E_ij e_j)^2)` of the velocity error, per axis (the parameter errors
+    /// taken as independent standard deviations; [`MotionTransfer::rss`]).
+    pub velocity_rss: Part,
+    /// The RSS of the acceleration error, per axis.
+    pub acceleration_rss: Part,
+}
+
+/// The allowed joint-rate and joint-acceleration errors at one timed sample, from the section's
+/// `allowed_velocity` and `allowed_acceleration` (see [`add_allowed_rates`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SampleRates {
+    /// The joint value errors `J.q` held (rad or m): the first method's all-axes allowed joint
+    /// errors at the sample (0 for a joint it leaves unconstrained).
+    pub held_q: Vec<f64>,
+    /// With allowed velocity errors: the allowed joint-rate errors, equal errors then equal
+    /// effects (a rule that cannot be applied is a note).
+    /// In JSON, compact: per rule its `method`, `allowed` rows, `held` worst cases, `combined`
+    /// (all rows at once) and per row (`axes`) the joints' allowed errors.
+    #[serde(skip_serializing_if = "Vec::is_empty", serialize_with = "compact")]
+    pub velocity: Vec<RateTolerances>,
+    /// With allowed acceleration errors: the allowed joint-acceleration errors.
+    #[serde(skip_serializing_if = "Vec::is_empty", serialize_with = "compact")]
+    pub acceleration: Vec<RateTolerances>,
+    /// Rules that could not be applied, with the reason.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+}
+
+/// The rules' results without the sensitivities and conditioning (kept small: one per sample).
+fn compact<S: serde::Serializer>(
+    list: &[RateTolerances],
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(list.len()))?;
+    for r in list {
+        let axes: Vec<serde_json::Value> = r
+            .tolerances
+            .axes
+            .iter()
+            .map(|a| serde_json::json!({ "axis": a.axis, "joints": a.joints }))
+            .collect();
+        seq.serialize_element(&serde_json::json!({
+            "method": r.tolerances.method,
+            "allowed": r.allowed,
+            "held": r.held,
+            "combined": r.tolerances.combined,
+            "axes": axes,
+        }))?;
+    }
+    seq.end()
+}
+
+/// Where one joint's allowed rate (or acceleration) error is smallest along a trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct JointMinimum {
+    /// The smallest all-rows allowed error (rad/s or m/s; rad/s^2 or m/s^2).
+    pub value: f64,
+    /// The sample (the first, on a tie).
+    pub sample: usize,
+    /// Its path parameter.
+    pub u: f64,
+    /// Its time (s).
+    pub t: f64,
+}
+
+/// The smallest allowed joint-rate (or joint-acceleration) errors of one rule along a trajectory.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RateMinimum {
+    /// Velocity (joint rates) or acceleration (joint accelerations).
+    pub level: Level,
+    /// Equal errors or equal effects.
+    pub method: Method,
+    /// Per joint, the smallest of its all-rows allowed errors over the samples (`None` when no
+    /// sample limits it).
+    pub joints: Vec<Option<JointMinimum>>,
+    /// Samples where the rule could not be applied (the held errors alone use up an allowed
+    /// error: no joint-rate error is allowed there).
+    pub failed_samples: Vec<usize>,
+}
+
+/// The torques at one state and their errors.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct StateTorques {
+    /// The nominal torques (N m or N, one per joint).
+    pub tau: Vec<f64>,
+    /// The torque errors (with parameter errors).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub errors: Option<TorqueErrors>,
+    /// `dq'' = -M^-1 dtau` (rad/s^2 or m/s^2) of the linear torque errors.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_acceleration_error: Option<Vec<f64>>,
+    /// The tool acceleration error `J_t dq''` (m/s^2 then rad/s^2, base axes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tool_acceleration_error: Option<[f64; 6]>,
+}
+
+/// The torques at a point.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PointTorques {
+    /// The point's name.
+    pub name: String,
+    /// The analysed branch's joint values (rad or m).
+    pub q: Vec<f64>,
+    /// Torques held still there.
+    pub torques: StateTorques,
+    /// With `allowed_torque`: the allowed inertial-parameter errors held still there, by equal
+    /// errors and equal effects ([`crate::dynamics::allowed_inertial::allowed_inertial_at`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub allowed_inertial_errors: Option<AllowedInertialReport>,
+}
+
+/// The torques along a timed trajectory.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct TrajectoryTorques {
+    /// The trajectory's name.
+    pub name: String,
+    /// The indices ([`Sample::index`]) of the kept samples (all of them, up to
+    /// [`crate::analysis::kept::KEPT_SAMPLES`]), in path order.
+    pub samples: Vec<usize>,
+    /// The time of each (s).
+    pub t: Vec<f64>,
+    /// The path parameter of each.
+    pub u: Vec<f64>,
+    /// The torques at each.
+    pub states: Vec<StateTorques>,
+    /// The turning values: `J.tau`, and with errors `J.dtau`, `J.dtau_worst`, `J.dqdd`, and the
+    /// tool's `dax`, `day`, `daz` (m/s^2); over every sample, kept or not.
+    pub turning: Vec<Turning>,
+}
+
+impl TrajectoryTorques {
+    /// The position in `t`, `u` and `states` of sample `index` ([`Sample::index`]), if it is
+    /// there (every sample is, unless the trajectory keeps only some).
+    pub fn position(&self, index: usize) -> Option<usize> {
+        let k = self.samples.partition_point(|&i| i < index);
+        (self.samples.get(k) == Some(&index)).then_some(k)
+    }
+}
+
+/// Everything the `dynamics:` section gives.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DynamicsAnalysis {
+    /// Gravity (m/s^2, base frame).
+    pub gravity: [f64; 3],
+    /// The parameter errors' names (empty without errors).
+    pub parameters: Vec<String>,
+    /// The torque units per joint (`N m` or `N`).
+    pub torque_units: Vec<&'static str>,
+    /// One entry per point.
+    pub points: Vec<PointTorques>,
+    /// One entry per timed trajectory (untimed ones have no rates: no entry).
+    pub trajectories: Vec<TrajectoryTorques>,
+}
+
+/// `N m` for a revolute joint, `N` for a prismatic one.
+pub fn torque_unit(chain: &Chain, i: usize) -> &'static str {
+    if chain.joints()[i].kind.is_rotational() {
+        "N m"
+    } else {
+        "N"
     }
 }

@@ -1,18 +1,17 @@
-//! The reductions over the samples of a trajectory with `geometric_errors:` that a streamed
-//! trajectory gathers block by block:
+//! The reductions over the samples of a trajectory with `geometric_errors:`, gathered block by
+//! block in path order:
 //!
-//! - its turning values (eq. 58, [`RunningTurning`]): the same quantities
-//!   ([`super::trajectory_errors::QUANTITIES`], on a timed trajectory the velocity and
-//!   acceleration errors too) and the same rules as [`super::trajectory_errors::turning_values`]
-//!   over every sample at once (non-finite values skipped, the first sample kept on a tie);
+//! - its turning values (eq. 58, [`RunningTurning`]): per quantity of
+//!   [`super::trajectory_errors::QUANTITIES`] (on a timed trajectory the velocity and
+//!   acceleration errors too) the largest and the smallest value over the samples (non-finite
+//!   values skipped, the first sample kept on a tie);
 //! - on a timed one, the smallest allowed joint-rate (joint-acceleration) errors per level, rule
-//!   and joint ([`RunningRates`], which [`super::trajectory_errors::rate_minima`] runs over every
-//!   sample at once; the first sample kept on a tie).
+//!   and joint ([`RunningRates`], the first sample kept on a tie).
 //!
 //! Each extreme names its sample by [`Sample::index`].
 
-use crate::analysis::result::Sample;
-use crate::analysis::trajectory_errors::{JointMinimum, QUANTITIES, RateMinimum, quantity};
+use crate::analysis::result::{JointMinimum, RateMinimum, Sample};
+use crate::analysis::trajectory_errors::{QUANTITIES, quantity};
 use crate::analysis::turning::{Extreme, Turning, extreme_samples, track};
 use crate::errors::rate_inverse::Level;
 use crate::tolerance::Method;
@@ -22,8 +21,7 @@ use crate::tolerance::Method;
 pub struct RunningTurning {
     /// Per quantity of [`QUANTITIES`], `(max, min)` once a finite value was seen.
     extremes: Vec<Option<(Extreme, Extreme)>>,
-    /// Whether every sample seen has a time (a timed trajectory): else no extreme has one, as in
-    /// [`super::trajectory_errors::turning_values`].
+    /// Whether every sample seen has a time (a timed trajectory): else no extreme has one.
     all_timed: bool,
 }
 
@@ -207,14 +205,15 @@ pub(crate) fn doubled_and_walked_back(one: &[Sample]) -> Vec<Sample> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::trajectory_errors::turning_values;
+    use crate::analysis::turning::first_extremes;
     use crate::config::{LoadedConfig, Source};
 
-    /// Block by block, the turning values equal those of one scan of every sample
-    /// ([`turning_values`]), ties included: the samples of a short R-R-R line with geometric
-    /// errors, each repeated (equal values at two samples) and the path walked back.
+    /// Whatever the blocks, the turning values are the first largest and smallest value of each
+    /// quantity that a plain scan of every sample finds, ties included: the samples of a short
+    /// R-R-R line with geometric errors, each repeated (equal values at two samples) and the path
+    /// walked back. The analysis of the single path names the same extremes at half the sample.
     #[test]
-    fn running_turning_values_equal_one_scan_ties_included() {
+    fn running_turning_values_are_the_first_extremes_of_a_plain_scan() {
         let yaml = format!(
             "robot: {{ urdf: {}/robots/rrr.urdf }}\n\
              allowed: {{ x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }}\n\
@@ -228,7 +227,27 @@ mod tests {
         let a = cfg.analyze().unwrap();
         let one = &a.trajectories[0].samples;
         let samples = doubled_and_walked_back(one);
-        let expected = turning_values(&samples);
+        // The plain scan: per quantity with a finite value, its first largest and smallest.
+        let expected: Vec<Turning> = QUANTITIES
+            .iter()
+            .enumerate()
+            .filter_map(|(k, (name, unit))| {
+                let v: Vec<f64> = samples.iter().map(|s| quantity(s, k)).collect();
+                let (hi, lo) = first_extremes(&v)?;
+                let at = |i: usize| Extreme {
+                    value: v[i],
+                    sample: i,
+                    u: samples[i].u,
+                    t: None,
+                };
+                Some(Turning {
+                    name: (*name).to_string(),
+                    unit,
+                    max: at(hi),
+                    min: at(lo),
+                })
+            })
+            .collect();
         assert_eq!(expected.len(), 8);
         assert_eq!(
             expected,

@@ -14,8 +14,8 @@ use crate::tolerance::{Allowed, Method, check_scales, mixed_units_error};
 use crate::units::DisplayUnits;
 use nalgebra::Vector3;
 
-/// The most samples one trajectory may have. A long trajectory is streamed ([`super::stream`]):
-/// it keeps a bounded set of samples in memory, whatever its length.
+/// The most samples one trajectory may have. A trajectory is analysed block by block
+/// ([`super::stream`]): it keeps a bounded set of samples in memory, whatever its length.
 pub const MAX_TRAJECTORY_SAMPLES: usize = 10_000_000;
 
 /// The most Monte Carlo samples per set of tolerances (memory: 8 bytes per sample and measure).
@@ -47,7 +47,7 @@ pub struct Settings {
     /// Trajectories, in order.
     pub trajectories: Vec<TrajectorySpec>,
     /// The torques and their errors (the `dynamics:` section).
-    pub dynamics: Option<crate::analysis::dynamic::DynamicsSettings>,
+    pub dynamics: Option<DynamicsSettings>,
 }
 
 /// The `geometric_errors:` of an analysis: the chain's error model, the parameter set and the
@@ -73,6 +73,18 @@ pub struct GeometricSettings {
     /// Allowed errors of the tool's acceleration (m/s^2, rad/s^2): the allowed
     /// joint-acceleration errors.
     pub allowed_acceleration: Option<crate::tolerance::Allowed>,
+}
+
+/// The validated `dynamics:` section.
+#[derive(Debug, Clone)]
+pub struct DynamicsSettings {
+    /// The dynamic model (with the section's gravity).
+    pub model: crate::dynamics::Model,
+    /// The parameter errors, when given.
+    pub errors: Option<crate::dynamics::error_set::ErrorSet>,
+    /// The allowed torque error of each joint (N m or N), when given: the allowed
+    /// inertial-parameter errors at every point.
+    pub allowed_torque: Option<Vec<f64>>,
 }
 
 /// One point: a tool-point target and the branch to analyse.

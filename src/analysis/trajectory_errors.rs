@@ -1,7 +1,8 @@
 //! The errors along a trajectory with `geometric_errors:`: at every sample of a timed trajectory
 //! the velocity and acceleration errors (the seed's eq. 57, [`crate::errors::motion`]) from the
-//! section's geometric and joint-rate errors, and the turning values (eq. 58,
-//! [`super::turning`]) of every error component along the path.
+//! section's geometric and joint-rate errors, and the allowed joint-rate errors; and the
+//! quantities whose turning values (eq. 58) are reported ([`QUANTITIES`], gathered by
+//! [`super::running_errors`]).
 //!
 //! # Turning values
 //! For every component of the first-order (signed) errors: the pose error `dx, dy, dz, drx, dry,
@@ -11,35 +12,17 @@
 //! `|dw|`, `|da|`, `|dalpha|` as the norms of the components' worst cases. The maximum and the
 //! minimum of each, with the sample, the path parameter `u` and the time.
 
+pub use crate::analysis::result::{JointMinimum, RateMinimum, SampleMotionErrors, SampleRates};
+
 use crate::analysis::motion_errors::Part;
 use crate::analysis::result::Sample;
 use crate::analysis::settings::GeometricSettings;
-use crate::analysis::turning::{Turning, turning};
 use crate::error::Result;
 use crate::errors::ParameterSet;
 use crate::errors::motion::{MotionTransfer, MotionWorkspace, motion_transfer_into};
 use crate::errors::rate_inverse::{Held, Level, RateTolerances, allowed_rates};
 use crate::tolerance::{Allowed, Method};
 use rayon::prelude::*;
-
-/// The velocity and acceleration errors at one sample (first order, base axes): signed, worst
-/// case and RSS, each per axis.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct SampleMotionErrors {
-    /// `E_va e` of the velocity `[v; w]` (m/s, rad/s).
-    pub velocity: Part,
-    /// Its worst case `sum_j |E_ij| |e_j|`.
-    pub velocity_worst_case: Part,
-    /// `E_va e` of the acceleration `[a; alpha]` (m/s^2, rad/s^2).
-    pub acceleration: Part,
-    /// Its worst case.
-    pub acceleration_worst_case: Part,
-    /// The RSS `sqrt(sum_j (E_ij e_j)^2)` of the velocity error, per axis (the parameter errors
-    /// taken as independent standard deviations; [`MotionTransfer::rss`]).
-    pub velocity_rss: Part,
-    /// The RSS of the acceleration error, per axis.
-    pub acceleration_rss: Part,
-}
 
 /// Adds the motion errors to every timed sample (samples without motion are left alone).
 ///
@@ -122,69 +105,6 @@ pub fn quantity(s: &Sample, k: usize) -> f64 {
         23 => m.map_or(nan, |m| norm(&m.acceleration_worst_case.angular)),
         _ => nan,
     }
-}
-
-/// The turning values of every quantity of [`QUANTITIES`] that the samples have.
-pub fn turning_values(samples: &[Sample]) -> Vec<Turning> {
-    let u: Vec<f64> = samples.iter().map(|s| s.u).collect();
-    let t: Option<Vec<f64>> = samples
-        .iter()
-        .map(|s| s.motion.as_ref().map(|m| m.t))
-        .collect();
-    QUANTITIES
-        .iter()
-        .enumerate()
-        .filter_map(|(k, (name, unit))| {
-            let v: Vec<f64> = samples.iter().map(|s| quantity(s, k)).collect();
-            turning(name, unit, &v, &u, t.as_deref())
-        })
-        .collect()
-}
-
-/// The allowed joint-rate and joint-acceleration errors at one timed sample, from the section's
-/// `allowed_velocity` and `allowed_acceleration` (see [`add_allowed_rates`]).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct SampleRates {
-    /// The joint value errors `J.q` held (rad or m): the first method's all-axes allowed joint
-    /// errors at the sample (0 for a joint it leaves unconstrained).
-    pub held_q: Vec<f64>,
-    /// With allowed velocity errors: the allowed joint-rate errors, equal errors then equal
-    /// effects (a rule that cannot be applied is a note).
-    /// In JSON, compact: per rule its `method`, `allowed` rows, `held` worst cases, `combined`
-    /// (all rows at once) and per row (`axes`) the joints' allowed errors.
-    #[serde(skip_serializing_if = "Vec::is_empty", serialize_with = "compact")]
-    pub velocity: Vec<RateTolerances>,
-    /// With allowed acceleration errors: the allowed joint-acceleration errors.
-    #[serde(skip_serializing_if = "Vec::is_empty", serialize_with = "compact")]
-    pub acceleration: Vec<RateTolerances>,
-    /// Rules that could not be applied, with the reason.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
-}
-
-/// The rules' results without the sensitivities and conditioning (kept small: one per sample).
-fn compact<S: serde::Serializer>(
-    list: &[RateTolerances],
-    s: S,
-) -> std::result::Result<S::Ok, S::Error> {
-    use serde::ser::SerializeSeq;
-    let mut seq = s.serialize_seq(Some(list.len()))?;
-    for r in list {
-        let axes: Vec<serde_json::Value> = r
-            .tolerances
-            .axes
-            .iter()
-            .map(|a| serde_json::json!({ "axis": a.axis, "joints": a.joints }))
-            .collect();
-        seq.serialize_element(&serde_json::json!({
-            "method": r.tolerances.method,
-            "allowed": r.allowed,
-            "held": r.held,
-            "combined": r.tolerances.combined,
-            "axes": axes,
-        }))?;
-    }
-    seq.end()
 }
 
 /// The inverse at velocity level at every timed sample: from the allowed errors of the tool's
@@ -275,42 +195,4 @@ pub fn add_allowed_rates(
         },
     );
     Ok(())
-}
-
-/// Where one joint's allowed rate (or acceleration) error is smallest along a trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct JointMinimum {
-    /// The smallest all-rows allowed error (rad/s or m/s; rad/s^2 or m/s^2).
-    pub value: f64,
-    /// The sample (the first, on a tie).
-    pub sample: usize,
-    /// Its path parameter.
-    pub u: f64,
-    /// Its time (s).
-    pub t: f64,
-}
-
-/// The smallest allowed joint-rate (or joint-acceleration) errors of one rule along a trajectory.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct RateMinimum {
-    /// Velocity (joint rates) or acceleration (joint accelerations).
-    pub level: Level,
-    /// Equal errors or equal effects.
-    pub method: Method,
-    /// Per joint, the smallest of its all-rows allowed errors over the samples (`None` when no
-    /// sample limits it).
-    pub joints: Vec<Option<JointMinimum>>,
-    /// Samples where the rule could not be applied (the held errors alone use up an allowed
-    /// error: no joint-rate error is allowed there).
-    pub failed_samples: Vec<usize>,
-}
-
-/// The smallest allowed errors per level, rule and joint over the samples with
-/// [`Sample::allowed_rates`] (empty when none has them), each naming its sample by
-/// [`Sample::index`]: one pass of [`super::running_errors::RunningRates`] over every sample (a
-/// streamed trajectory takes the same reduction block by block).
-pub fn rate_minima(samples: &[Sample]) -> Vec<RateMinimum> {
-    let mut running = super::running_errors::RunningRates::default();
-    running.add(samples);
-    running.minima()
 }

@@ -24,7 +24,7 @@ pub struct Extreme {
 
 /// Takes `here` into the largest and smallest values so far of a quantity (`slot`, `(max, min)`)
 /// along a path walked in order: a strictly larger (smaller) value replaces the largest
-/// (smallest), so the first sample stays on a tie (as [`turning`] decides).
+/// (smallest), so the first sample stays on a tie.
 pub(crate) fn track(slot: &mut Option<(Extreme, Extreme)>, here: Extreme) {
     match slot {
         None => *slot = Some((here, here)),
@@ -61,64 +61,54 @@ pub struct Turning {
     pub min: Extreme,
 }
 
-/// The turning values of `values` (one per sample), sampled at path parameters `u` and, for a
-/// timed path, times `t` (both as long as `values`). Non-finite values are skipped; `None` when
-/// no value is finite.
-///
-/// # Example
-/// ```
-/// use chainacc::analysis::turning::turning;
-/// let v = [0.0, 2.0, -1.0, 2.0];
-/// let u = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
-/// let t = [0.0, 0.5, 1.0, 1.5];
-/// let r = turning("dx", "m", &v, &u, Some(&t)).unwrap();
-/// assert_eq!((r.max.value, r.max.sample, r.max.t), (2.0, 1, Some(0.5)));
-/// assert_eq!((r.min.value, r.min.sample, r.min.u), (-1.0, 2, 2.0 / 3.0));
-/// assert!(turning("dx", "m", &[f64::NAN], &[0.0], None).is_none());
-/// ```
-pub fn turning(
-    name: &str,
-    unit: &'static str,
-    values: &[f64],
-    u: &[f64],
-    t: Option<&[f64]>,
-) -> Option<Turning> {
-    debug_assert_eq!(values.len(), u.len());
-    let at = |k: usize| Extreme {
-        value: values[k],
-        sample: k,
-        u: u[k],
-        t: t.map(|t| t[k]),
-    };
-    let mut finite = (0..values.len()).filter(|&k| values[k].is_finite());
-    let first = finite.next()?;
-    let (mut hi, mut lo) = (first, first);
-    for k in finite {
-        if values[k] > values[hi] {
-            hi = k;
-        }
-        if values[k] < values[lo] {
-            lo = k;
-        }
-    }
-    Some(Turning {
-        name: name.to_string(),
-        unit,
-        max: at(hi),
-        min: at(lo),
-    })
+/// The first largest and the first smallest of `values` with their samples (finite values only;
+/// `None` when none is finite): a plain scan, the reference of the running reductions' tests.
+#[cfg(test)]
+pub(crate) fn first_extremes(values: &[f64]) -> Option<(usize, usize)> {
+    let finite: Vec<usize> = (0..values.len())
+        .filter(|&k| values[k].is_finite())
+        .collect();
+    let hi = finite
+        .iter()
+        .copied()
+        .find(|&k| finite.iter().all(|&i| values[i] <= values[k]))?;
+    let lo = finite
+        .iter()
+        .copied()
+        .find(|&k| finite.iter().all(|&i| values[i] >= values[k]))?;
+    Some((hi, lo))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// Along a path walked in order, `track` keeps the first sample of a tie and skips nothing
+    /// it is given: the extremes a plain scan finds, ties and a NaN-free path included.
     #[test]
-    fn ties_keep_the_first_sample_and_nan_is_skipped() {
-        let v = [f64::NAN, 1.0, 1.0, 0.5, 0.5];
-        let u = [0.0, 0.25, 0.5, 0.75, 1.0];
-        let r = turning("q", "rad", &v, &u, None).unwrap();
-        assert_eq!((r.max.sample, r.min.sample), (1, 3));
-        assert_eq!(r.max.t, None);
+    fn track_keeps_the_first_sample_of_a_tie() {
+        let v = [0.5, 1.0, 1.0, -2.0, 0.5, -2.0, 1.0];
+        let mut slot = None;
+        for (k, &value) in v.iter().enumerate() {
+            let here = Extreme {
+                value,
+                sample: k,
+                u: k as f64 / 6.0,
+                t: None,
+            };
+            track(&mut slot, here);
+        }
+        let (hi, lo) = slot.unwrap();
+        assert_eq!(
+            (hi.sample, hi.value, lo.sample, lo.value),
+            (1, 1.0, 3, -2.0)
+        );
+        assert_eq!(first_extremes(&v), Some((1, 3)));
+        assert_eq!(extreme_samples(&[slot, None]), [1, 3]);
+        assert_eq!(
+            first_extremes(&[f64::NAN, 2.0, f64::INFINITY]),
+            Some((1, 1))
+        );
+        assert_eq!(first_extremes(&[f64::NAN]), None);
     }
 }

@@ -1,23 +1,23 @@
-//! Long trajectories with `all_branches` or `certify`, streamed (`chainacc::analysis::stream`).
+//! Long trajectories with `all_branches` or `certify` (`chainacc::analysis::stream`).
 //!
-//! - `all_branches`: every branch of the first sample is followed block by block. Against the
-//!   in-memory analysis (the same table), and independently against each branch followed along
-//!   the whole path at once (`trajectory::follow`) with its allowed errors computed sample by
-//!   sample: a branch reported followed has exactly those smallest values, a branch reported lost
-//!   really jumps by more than `LARGE_STEP` first between the samples named.
-//! - `certify`: each sample certified in its block. The CSV (with its whole-box and proven
-//!   columns) is byte for byte the in-memory one, every kept sample is the in-memory sample, and
-//!   every whole-box column (the figure's dotted curves) has its extremes, over the path and in
-//!   each of the figure's stretches, at a kept sample. Where no limited row constrains a joint
-//!   there is no certificate: the columns are there, empty.
+//! - `all_branches`: every branch of the first sample is followed block by block. Against each
+//!   branch followed along the whole path at once (`trajectory::follow`) with its allowed errors
+//!   computed sample by sample (`tolerance::joint_tolerances`): a branch reported followed has
+//!   exactly those smallest values, a branch reported lost really jumps by more than
+//!   `LARGE_STEP` first between the samples named.
+//! - `certify`: each sample certified in its block. Every kept sample's certificate is the one
+//!   `tolerance::certify` gives for the allowed errors the kernels find at its joint values, and
+//!   its CSV row holds it; every whole-box column (the figure's dotted curves) has its extremes,
+//!   over the path and in each of the figure's stretches, at a kept sample. Where no limited row
+//!   constrains a joint there is no certificate: the columns are there, empty.
 
 use crate::common;
-use chainacc::analysis;
-use chainacc::analysis::branches::LARGE_STEP;
+use chainacc::analysis::path_stats::LARGE_STEP;
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::kinematics::trajectory::{self, BranchChoice, PathPoint};
-use chainacc::report;
+use chainacc::tolerance::certify::{CertifyOptions, certify};
 use chainacc::tolerance::{self, JointTolerance};
+use common::stream::{assert_near, column, table};
 
 /// An R-R-R line (the bundled AB) of `samples` samples, with `extra` trajectory keys and the
 /// `allowed:` and `methods:` given.
@@ -39,30 +39,6 @@ fn rrr(allowed: &str, methods: &str, top: &str, extra: &str, samples: usize) -> 
 
 const PAPER_ALLOWED: &str = "{ x: 7.5 mm, y: 7.5 mm, z: 12.5 mm }";
 
-/// The one trajectory of `cfg` streamed (as `chainacc analyze`) and held in memory, its CSV as
-/// streamed, and the in-memory output files; the CSV must be byte for byte the in-memory one.
-struct Both {
-    held: common::stream::StreamedAndHeld,
-    csv: Vec<u8>,
-    in_memory: Vec<(String, Vec<u8>)>,
-}
-
-fn both(cfg: &LoadedConfig, samples: usize) -> Both {
-    // Certified samples keep many more samples (each whole-box curve's extremes too).
-    let held = common::stream::stream_and_hold_keeping(cfg, samples, samples);
-    let in_memory = report::output_files(&held.whole(), "x", &cfg.text).unwrap();
-    let csv = std::fs::read(held.dir.path().join("AB.csv")).unwrap();
-    assert!(
-        csv == in_memory.iter().find(|(n, _)| n == "AB.csv").unwrap().1,
-        "the streamed CSV differs from the in-memory one"
-    );
-    Both {
-        held,
-        csv,
-        in_memory,
-    }
-}
-
 #[test]
 fn all_branches_streams_and_follows_every_branch_as_the_whole_path_does() {
     let samples = 20_000;
@@ -73,12 +49,8 @@ fn all_branches_streams_and_follows_every_branch_as_the_whole_path_does() {
         "    all_branches: true\n",
         samples,
     );
-    let b = both(&cfg, samples).held;
-    let streamed = b.streamed();
-    let json = |t: &analysis::TrajectoryAnalysis| serde_json::to_value(&t.branch_table).unwrap();
-    assert_eq!(json(streamed), json(&b.full));
-    assert_eq!(streamed.best_branch, b.full.best_branch);
-    common::stream::kept_samples_equal(streamed, &b.full, |_| true);
+    let b = common::stream::write(&cfg, samples, samples / 4);
+    let streamed = b.trajectory();
 
     // Independently: each branch followed along the whole path at once.
     let spec = &b.settings.trajectories[0];
@@ -144,10 +116,19 @@ fn all_branches_streams_and_follows_every_branch_as_the_whole_path_does() {
     }
     // The bundled AB: two branches wrap past +/-180 deg, two are followed to the end.
     assert_eq!((followed, lost), (2, 2));
+    // The best branch allows the largest box by the first method.
+    let best = streamed.best_branch.expect("a best branch");
+    let volume = |i: usize| streamed.branch_table[i].log_volume[0].unwrap_or(f64::NEG_INFINITY);
+    assert!(
+        streamed
+            .branch_table
+            .iter()
+            .all(|b| b.failed.is_some() || volume(b.branch) <= volume(best))
+    );
 }
 
 #[test]
-fn a_certified_trajectory_streams_as_it_runs_in_memory() {
+fn a_long_certified_trajectory_keeps_the_certificates_of_its_samples() {
     // Certifying costs milliseconds a sample: a short line, one method.
     let samples = 1_250;
     let cfg = rrr(
@@ -157,34 +138,78 @@ fn a_certified_trajectory_streams_as_it_runs_in_memory() {
         "",
         samples,
     );
-    let b = both(&cfg, samples);
-    let streamed = b.held.streamed();
-    let kept = common::stream::kept_samples_equal(streamed, &b.held.full, |s| {
-        s.certified.len() == 1 && s.certified[0].is_some()
-    });
+    let b = common::stream::write(&cfg, samples, samples);
+    let t = b.trajectory();
+    let (header, rows) = table(&b.read("AB.csv"));
+    assert_eq!(rows.len(), samples);
+
+    // Every kept sample's certificate: the one of the allowed errors the kernels find there; its
+    // row's whole-box and proven columns hold it (to the digits printed).
+    for s in &t.samples {
+        let jt = chainacc::jacobian::tool(&b.chain, &s.q);
+        let tol = tolerance::joint_tolerances(
+            &b.chain,
+            &jt,
+            &b.settings.allowed,
+            b.settings.methods[0],
+            None,
+        )
+        .unwrap();
+        let shape: Vec<f64> = tol.combined.iter().map(|t| t.value().unwrap()).collect();
+        let expected = certify(
+            &b.chain,
+            &s.q,
+            &shape,
+            &b.settings.allowed,
+            &CertifyOptions::default(),
+        );
+        let got = s.certified[0].as_ref().expect("a certificate");
+        common::compare::assert_close(&got.shape, &expected.shape, 1e-12, "shape");
+        for (g, e) in got
+            .axes
+            .iter()
+            .chain([&got.all])
+            .zip(expected.axes.iter().chain([&expected.all]))
+        {
+            assert_near(g.first_order, e.first_order, 1e-12, 1e-12, "first order");
+            assert_near(g.sampled, e.sampled, 1e-12, 1e-12, "whole box");
+            assert_near(g.proven, e.proven, 1e-12, 1e-12, "proven");
+        }
+        let row = &rows[s.index];
+        for (a, scales) in ["x", "y", "z", "all"]
+            .iter()
+            .zip(expected.axes.iter().chain([&expected.all]))
+        {
+            for (j, w) in expected.shape.iter().enumerate() {
+                let c = column(
+                    &header,
+                    &format!("wholebox_equal-errors_{a}_joint{}_deg", j + 1),
+                );
+                let cell: f64 = row[c].parse().unwrap();
+                assert!(
+                    (cell - (scales.sampled * w).to_degrees()).abs() <= 0.6e-7,
+                    "{}",
+                    header[c]
+                );
+            }
+        }
+    }
 
     // Every whole-box column has its extremes at a kept row, overall and in each stretch.
-    let (header, rows) = common::stream::table(&b.csv);
-    assert_eq!(rows.len(), samples);
     let plotted: Vec<usize> = (0..header.len())
         .filter(|&c| header[c].starts_with("wholebox_"))
         .collect();
     assert_eq!(plotted.len(), 4 * 3, "{header:?}");
-    common::stream::stretch_extremes_kept(&header, &rows, &plotted, &kept);
-    // The summary's whole-box table and note come from the kept samples: the same text.
-    let whole_box = |text: &str| {
-        text.lines()
-            .filter(|l| l.contains("whole"))
-            .map(String::from)
-            .collect::<Vec<_>>()
-    };
-    let text = report::summary(&b.held.written.analysis, "x");
-    assert!(!whole_box(&text).is_empty());
-    assert_eq!(
-        whole_box(&text),
-        whole_box(&report::summary(&b.held.whole(), "x"))
+    common::stream::stretch_extremes_kept(&header, &rows, &plotted, &b.kept());
+    // The summary's whole-box table comes from the kept samples.
+    let text = chainacc::report::summary(&b.written.analysis, "x");
+    assert!(text.lines().any(|l| l.contains("whole")));
+    assert!(
+        b.written
+            .files
+            .iter()
+            .any(|(n, _)| n == "AB_tolerances.svg")
     );
-    assert!(b.in_memory.iter().any(|(n, _)| n == "AB_tolerances.svg"));
 }
 
 #[test]
@@ -199,9 +224,10 @@ fn without_a_certificate_the_certified_columns_are_empty() {
         "",
         samples,
     );
-    let b = both(&cfg, samples);
-    assert!(b.held.full.samples.iter().all(|s| s.certified == [None]));
-    let (header, rows) = common::stream::table(&b.csv);
+    let b = common::stream::write(&cfg, samples, samples);
+    assert!(b.trajectory().samples.iter().all(|s| s.certified == [None]));
+    let (header, rows) = table(&b.read("AB.csv"));
+    assert_eq!(rows.len(), samples);
     let certified: Vec<usize> = (0..header.len())
         .filter(|&c| header[c].starts_with("wholebox_") || header[c].starts_with("proven_"))
         .collect();

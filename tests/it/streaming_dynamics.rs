@@ -1,21 +1,21 @@
-//! A long timed trajectory with `dynamics:`, streamed (`chainacc::analysis::stream`): the torques
-//! of each block computed per sample in parallel, their turning values (eq. 41) gathered as
-//! running reductions, `<name>_torques.csv` written block by block beside the trajectory's CSV.
-//! Against the same trajectory analysed in memory (`analyse_trajectory`, then
-//! `dynamic::analyse`, the turning values found by a scan of every sample): both CSV files are
-//! byte for byte the same, so are the turning values (also against a scan of the streamed
-//! `_torques.csv` itself), the summary's and the HTML report's dynamics tables, and summary.json's
-//! `dynamics` (its states at the kept samples the in-memory states of the same index); every kept
-//! sample is the in-memory sample of its index, every sample a turning value names is kept (and
-//! marked where the in-memory figure marks it), and every curve of the torque figure has its
-//! smallest and largest value of each of the figure's stretches at a kept sample.
+//! A long timed trajectory with `dynamics:` (`chainacc::analysis::stream`): the torques of each
+//! block computed per sample in parallel, their turning values (eq. 41) gathered as running
+//! reductions, `<name>_torques.csv` written block by block. Checked against independent
+//! references: at every kept sample the row of `_torques.csv` holds the inverse dynamics of its
+//! joint values, rates and accelerations (both recursions, `dynamics::rnea` and
+//! `dynamics::rnea_base_frame`, to 1e-12), the torque errors and the joint- and tool-acceleration
+//! errors of the error set there; the trajectory's torques are those of its kept samples; each
+//! turning value is the first largest (smallest) value of its column found by a plain scan, at a
+//! kept sample; every curve of the torque figure has its extremes at kept samples in each of the
+//! figure's stretches.
 
 use crate::common;
 use chainacc::analysis::stream::FIGURE_BUCKETS;
-use chainacc::analysis::{self, dynamic};
 use chainacc::config::{LoadedConfig, Source};
+use chainacc::dynamics::error_set::{joint_acceleration_error, torque_errors};
+use chainacc::dynamics::{self, Workspace};
 use chainacc::report;
-use serde_json::Value;
+use common::stream::assert_near;
 
 /// The R-R-R along `path` (its YAML, timing included) with `dynamics` (a section).
 fn rrr_along(path: &str, samples: usize, dynamics: &str) -> LoadedConfig {
@@ -36,10 +36,10 @@ const LINE: &str = "line: { from: [-0.5, 1.5, 1.5], to: [0.0, 1.5, 1.5] }\n    \
                     timing: { speed: 0.25 m/s, acceleration: 0.5 m/s^2, profile: trapezoidal }";
 
 #[test]
-fn a_timed_rrr_line_with_dynamics_streams_as_it_runs_in_memory() {
-    streamed_equals_in_memory(
-        &rrr_along(LINE, 30_000, &common::fixtures::rrr_section("dynamics")),
-        30_000,
+fn a_long_timed_rrr_line_has_the_inverse_dynamics_at_its_samples() {
+    torques_are_the_inverse_dynamics(
+        &rrr_along(LINE, 20_000, &common::fixtures::rrr_section("dynamics")),
+        20_000,
     );
 }
 
@@ -51,20 +51,16 @@ fn a_timed_joint_path_to_and_fro_keeps_every_stretchs_torque_extremes() {
     let path = "joint_path: [[-2.0, 0.4, -1.6], [2.0, 1.2, -0.6], [-2.0, 0.3, -1.8], \
                 [2.0, 1.0, -0.8]]\n    \
                 timing: { joint_speed: 60 deg/s, joint_acceleration: 120 deg/s^2, profile: quintic }";
-    streamed_equals_in_memory(
-        &rrr_along(path, 24_000, &common::fixtures::rrr_section("dynamics")),
-        24_000,
+    torques_are_the_inverse_dynamics(
+        &rrr_along(path, 12_000, &common::fixtures::rrr_section("dynamics")),
+        12_000,
     );
 }
 
 /// Without parameter errors: the nominal torques only (their columns, turning values, curve).
 #[test]
-fn a_timed_line_with_dynamics_and_no_errors_streams_its_nominal_torques() {
-    streamed_equals_in_memory(&rrr_along(LINE, 20_000, "dynamics: {}\n"), 20_000);
-}
-
-fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
-    &files.iter().find(|(n, _)| n == name).expect(name).1
+fn a_timed_line_with_dynamics_and_no_errors_has_its_nominal_torques() {
+    torques_are_the_inverse_dynamics(&rrr_along(LINE, 5_000, "dynamics: {}\n"), 5_000);
 }
 
 /// The lines of `text` from the one starting with `from` up to (without) the first one after it
@@ -77,64 +73,15 @@ fn section<'a>(text: &'a str, from: &str, to: &str) -> Vec<&'a str> {
         .collect()
 }
 
-/// Streams the one trajectory of `cfg` (`write_analysis`, as `chainacc analyze` does), analyses
-/// it in memory, and compares the two.
-fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
-    let both = common::stream::stream_and_hold(cfg, samples);
-    let (chain, settings, dir, w, full) = (
-        &both.chain,
-        &both.settings,
-        &both.dir,
-        &both.written,
-        &both.full,
-    );
-    let streamed = both.streamed();
-    let csv = std::fs::read(dir.path().join("AB.csv")).unwrap();
-    let torques_csv = std::fs::read(dir.path().join("AB_torques.csv")).unwrap();
-    // Written once, streamed: not among the files built in memory.
-    assert!(
-        w.files
-            .iter()
-            .all(|(n, _)| n != "AB_torques.csv" && n != "AB.csv")
-    );
-    assert!(w.paths.iter().any(|p| p.ends_with("AB_torques.csv")));
-
-    // The same trajectory, every sample in memory, its torques and its output files.
-    let d = settings.dynamics.as_ref().unwrap();
-    let dynamics = dynamic::analyse(chain, d, &[], std::slice::from_ref(full), vec![None]).unwrap();
-    let whole = analysis::Analysis {
-        dynamics: Some(dynamics),
-        ..both.whole()
-    };
-    let in_memory = report::output_files(&whole, "x", &cfg.text).unwrap();
-    assert!(
-        csv == file(&in_memory, "AB.csv"),
-        "the streamed CSV differs from the in-memory one"
-    );
-    assert!(
-        torques_csv == file(&in_memory, "AB_torques.csv"),
-        "the streamed torque CSV differs from the in-memory one"
-    );
-    let (ds, df) = (
-        w.analysis.dynamics.as_ref().unwrap(),
-        whole.dynamics.as_ref().unwrap(),
-    );
-    let (ts, tf) = (&ds.trajectories[0], &df.trajectories[0]);
-    assert_eq!(tf.states.len(), samples);
-
-    // The turning values: per joint the torque, and with errors its linear and worst-case errors
-    // and the joint-acceleration error, then the tool's acceleration error.
+/// Analyses the one trajectory of `cfg` into a folder (as `chainacc analyze` does) and checks
+/// its torques against the dynamics kernels.
+fn torques_are_the_inverse_dynamics(cfg: &LoadedConfig, samples: usize) {
+    let run = common::stream::write(cfg, samples, samples / 4);
+    let (chain, t) = (&run.chain, run.trajectory());
+    let d = run.settings.dynamics.as_ref().unwrap();
     let with_errors = d.errors.is_some();
-    let names: Vec<&str> = tf.turning.iter().map(|r| r.name.as_str()).collect();
-    assert_eq!(
-        names.len(),
-        if with_errors { 3 * 4 + 3 } else { 3 },
-        "{names:?}"
-    );
-    assert_eq!(ts.turning, tf.turning);
-
-    // Independently: each turning value is the first largest (smallest) value of its column of
-    // the streamed torque CSV (written with `{:e}`: the value itself), at that row's u and t.
+    let torques_csv = run.read("AB_torques.csv");
+    assert!(run.written.files.iter().all(|(n, _)| n != "AB_torques.csv"));
     let text = String::from_utf8(torques_csv).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -143,7 +90,72 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
         .collect();
     assert_eq!(rows.len(), samples);
     let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
-    for r in &tf.turning {
+
+    // The trajectory's torques: those of its kept samples, in order.
+    let dynamics = run.written.analysis.dynamics.as_ref().unwrap();
+    let tt = &dynamics.trajectories[0];
+    let kept = run.kept();
+    assert_eq!(tt.samples, kept);
+    assert_eq!(tt.states.len(), kept.len());
+
+    // At every kept sample, its row and its state: the inverse dynamics of its q, qd, qdd by
+    // both recursions, and the errors of the error set there.
+    let mut ws = Workspace::new(&d.model);
+    let n = chain.dof();
+    for (s, st) in t.samples.iter().zip(&tt.states) {
+        let m = s.motion.as_ref().unwrap();
+        let row = &rows[s.index];
+        assert_eq!(row[0], s.index as f64);
+        assert_eq!(row[column("t_s")], m.t);
+        let fast = dynamics::rnea(&d.model, &mut ws, &s.q, &m.qd, &m.qdd).to_vec();
+        let base = dynamics::rnea_base_frame(&d.model, &mut ws, &s.q, &m.qd, &m.qdd).to_vec();
+        for j in 0..n {
+            let name = &chain.joints()[j].name;
+            let tau = row[column(&format!("{name}_tau"))];
+            assert_near(tau, fast[j], 1e-12, 1.0, "tau by the local recursion");
+            assert_near(tau, base[j], 1e-12, 1.0, "tau by the base-frame recursion");
+            assert_eq!(st.tau[j], tau);
+        }
+        let Some(errors) = &d.errors else {
+            assert!(st.errors.is_none());
+            continue;
+        };
+        let state = [s.q.as_slice(), m.qd.as_slice(), m.qdd.as_slice()];
+        let e = torque_errors(chain, &d.model, &mut ws, state, errors).unwrap();
+        let (dq, tool) =
+            joint_acceleration_error(chain, &d.model, &mut ws, &s.q, &e.linear).unwrap();
+        for (j, joint) in chain.joints().iter().enumerate() {
+            let name = &joint.name;
+            for (key, v) in [
+                ("dtau", e.linear[j]),
+                ("dtau_worst", e.worst_case[j]),
+                ("dtau_rss", e.rss[j]),
+                ("dqdd", dq[j]),
+            ] {
+                let cell = row[column(&format!("{name}_{key}"))];
+                assert_near(
+                    cell,
+                    v,
+                    1e-12,
+                    1e-6,
+                    &format!("sample {}: {name}_{key}", s.index),
+                );
+            }
+        }
+        for (k, key) in ["dax", "day", "daz", "dwx", "dwy", "dwz"]
+            .iter()
+            .enumerate()
+        {
+            assert_near(row[column(key)], tool[k], 1e-12, 1e-6, key);
+        }
+    }
+
+    // The turning values: per joint the torque, and with errors its linear and worst-case errors
+    // and the joint-acceleration error, then the tool's acceleration error; each the first
+    // largest (smallest) value of its column (written with `{:e}`: the value itself), at that
+    // row's u and t, at a kept sample.
+    assert_eq!(tt.turning.len(), if with_errors { 3 * 4 + 3 } else { 3 });
+    for r in &tt.turning {
         let c = column(
             &r.name
                 .replace(".dtau_worst", "_dtau_worst")
@@ -153,89 +165,39 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
         let (hi, lo) = common::stream::first_extremes(&values);
         for (e, k) in [(r.max, hi), (r.min, lo)] {
             assert_eq!((e.sample, e.value), (k, rows[k][c]), "{}", r.name);
-            assert_eq!(rows[k][column("sample")], k as f64);
             assert!((e.u - rows[k][column("u")]).abs() <= 1e-6, "{}", r.name);
             assert_eq!(e.t, Some(rows[k][column("t_s")]), "{}", r.name);
-        }
-    }
-
-    // The summary's dynamics section and the HTML report's dynamics tables (the figure drawn
-    // from the kept samples, after them, aside).
-    let (sum_s, sum_f) = (
-        report::summary(&w.analysis, "x"),
-        report::summary(&whole, "x"),
-    );
-    let dyn_s = section(&sum_s, "== Dynamics", "==");
-    assert_eq!(dyn_s, section(&sum_f, "== Dynamics", "=="));
-    assert!(
-        dyn_s
-            .iter()
-            .any(|l| l.contains(&format!("its {samples} timed samples"))),
-        "{dyn_s:?}"
-    );
-    let html = |files: &[(String, Vec<u8>)]| {
-        let h = String::from_utf8(file(files, "report.html").to_vec()).unwrap();
-        let at = h.find("<h2 id=\"dynamics\">").expect("dynamics");
-        let end = at + h[at..].find("<svg").expect("figure");
-        h[at..end].to_string()
-    };
-    assert_eq!(html(&w.files), html(&in_memory));
-
-    // summary.json's dynamics: all but the states as in memory; the states those of the kept
-    // samples, each the in-memory one of its index.
-    let json = |bytes: &[u8]| -> Value {
-        let v: Value = serde_json::from_slice(bytes).unwrap();
-        v["analysis"]["dynamics"].clone()
-    };
-    let (js, jf) = (
-        json(&std::fs::read(dir.path().join("summary.json")).unwrap()),
-        json(file(&in_memory, "summary.json")),
-    );
-    for key in ["gravity", "parameters", "torque_units", "points"] {
-        assert_eq!(js[key], jf[key], "{key}");
-    }
-    let (js, jf) = (&js["trajectories"][0], &jf["trajectories"][0]);
-    assert_eq!(js["name"], jf["name"]);
-    assert_eq!(js["turning"], jf["turning"]);
-    let kept: Vec<usize> = streamed.samples.iter().map(|s| s.index).collect();
-    let indices: Vec<usize> = js["samples"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|i| i.as_u64().unwrap() as usize)
-        .collect();
-    assert_eq!(indices, kept);
-    for (k, &i) in kept.iter().enumerate() {
-        for key in ["states", "t", "u"] {
-            assert_eq!(js[key][k], jf[key][i], "{key} of sample {i}");
-        }
-    }
-
-    // The kept samples are the in-memory samples of the same index, in path order; the samples
-    // the turning values name are kept, and the figure marks them where the in-memory one does.
-    common::stream::kept_samples_equal(streamed, full, |s| s.motion.is_some());
-    for r in &ts.turning {
-        for e in [r.max, r.min] {
             assert!(
-                streamed.sample(e.sample).is_some(),
+                t.sample(e.sample).is_some(),
                 "{} at {} not kept",
                 r.name,
                 e.sample
             );
         }
     }
-    let joints = &whole.chain.joints;
-    let (fig_s, fig_f) = (
-        report::torques::trajectory_figure(ds, joints, ts),
-        report::torques::trajectory_figure(df, joints, tf),
-    );
-    for (ps, pf) in fig_s.panels.iter().zip(&fig_f.panels) {
-        assert_eq!(ps.markers.len(), 2, "{}", ps.title);
-        assert_eq!(ps.markers, pf.markers, "{}", ps.title);
-        assert_eq!(ps.series.len(), pf.series.len());
+    // The figure marks each joint's torque turning values.
+    let figure =
+        report::torques::trajectory_figure(dynamics, &run.written.analysis.chain.joints, tt);
+    for p in &figure.panels {
+        assert_eq!(p.markers.len(), 2, "{}", p.title);
     }
+    // The summary's dynamics section counts every timed sample.
+    let summary = report::summary(&run.written.analysis, "x");
+    let dyn_lines = section(&summary, "== Dynamics", "==");
+    assert!(
+        dyn_lines
+            .iter()
+            .any(|l| l.contains(&format!("its {samples} timed samples"))),
+        "{dyn_lines:?}"
+    );
 
-    torque_curves_extremes_kept(&header, &rows, joints, with_errors, &kept);
+    torque_curves_extremes_kept(
+        &header,
+        &rows,
+        &run.written.analysis.chain.joints,
+        with_errors,
+        &kept,
+    );
 }
 
 /// A curve of the torque figure, from a row of the torque CSV.

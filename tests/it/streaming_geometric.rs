@@ -1,18 +1,16 @@
-//! A long trajectory with `geometric_errors:`, streamed (`chainacc::analysis::stream`): the pose
-//! errors computed per block, the turning values (eq. 58) gathered as running reductions, the
-//! trajectory's CSV and `<name>_geometric.csv` written block by block. Against the same trajectory
-//! analysed in memory (`analyse_trajectory`, the turning values found by a scan of every sample):
-//! both CSV files are byte for byte the same, so are the turning values (and `_turning.csv`, and
-//! the summary's line of the geometric errors); the turning values are also checked against a scan
-//! of the streamed `_geometric.csv` itself; every kept sample is the in-memory sample of its index,
-//! every sample a turning value names is kept, and every column the pose-error figure plots has
-//! its smallest and largest value at a kept sample.
+//! A long trajectory with `geometric_errors:` (`chainacc::analysis::stream`): the pose errors
+//! computed per block, the turning values (eq. 58) gathered as running reductions,
+//! `<name>_geometric.csv` written block by block. Checked against the kernels alone: every row
+//! of `_geometric.csv` is the direct model (`errors::direct`) at the joint values the kinematics
+//! give for its sample (the whole path followed at once, or the joint path's own values), to
+//! 1e-12; each turning value is the first largest (smallest) value of its column, found by a
+//! plain scan; every sample a turning value names is kept, and every column the pose-error figure
+//! plots has its extremes at kept samples in each of the figure's stretches.
 
 use crate::common;
-use chainacc::analysis;
 use chainacc::config::{LoadedConfig, Source};
 use chainacc::report;
-use common::stream::{file, table};
+use common::stream::{assert_near, column, joints_along, table};
 
 /// An R-R-R line through P0 (as the bundled AB), untimed, with the bundled geometric errors.
 fn rrr(samples: usize) -> LoadedConfig {
@@ -37,8 +35,8 @@ fn rrr_along(path: &str, samples: usize) -> LoadedConfig {
 }
 
 #[test]
-fn an_untimed_rrr_line_with_geometric_errors_streams_as_it_runs_in_memory() {
-    streamed_equals_in_memory(&rrr(30_000), 30_000);
+fn a_long_rrr_line_has_the_direct_models_pose_errors_at_every_sample() {
+    pose_errors_are_the_direct_models(&rrr(20_000), 20_000);
 }
 
 /// Joint 1 swept back and forth through most of a turn: the pose errors rise and fall again and
@@ -48,38 +46,63 @@ fn an_untimed_rrr_line_with_geometric_errors_streams_as_it_runs_in_memory() {
 fn a_joint_path_sweeping_joint_1_to_and_fro_keeps_every_stretchs_error_extremes() {
     let path =
         "joint_path: [[-3.0, 0.4, -1.6], [3.0, 0.9, -1.0], [-3.0, 0.5, -1.4], [3.0, 0.8, -1.2]]";
-    streamed_equals_in_memory(&rrr_along(path, 24_000), 24_000);
+    pose_errors_are_the_direct_models(&rrr_along(path, 12_000), 12_000);
 }
 
-/// Streams the one trajectory of `cfg` (`write_analysis`, as `chainacc analyze` does), analyses
-/// it in memory, and compares the two.
-fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
-    let both = common::stream::stream_and_hold(cfg, samples);
-    let (dir, w, full) = (&both.dir, &both.written, &both.full);
-    let streamed = both.streamed();
-    let csv = std::fs::read(dir.path().join("AB.csv")).unwrap();
-    let geometric_csv = std::fs::read(dir.path().join("AB_geometric.csv")).unwrap();
-    // Written once, streamed: not among the files built in memory.
+/// Analyses the one trajectory of `cfg` into a folder (as `chainacc analyze` does) and checks
+/// its `_geometric.csv`, turning values and kept samples against the kernels.
+fn pose_errors_are_the_direct_models(cfg: &LoadedConfig, samples: usize) {
+    let run = common::stream::write(cfg, samples, samples / 4);
+    let t = run.trajectory();
+    let g = run.settings.geometric.as_ref().unwrap();
+    let geometric_csv = run.read("AB_geometric.csv");
     assert!(
-        w.files
+        run.written
+            .files
             .iter()
-            .all(|(n, _)| n != "AB_geometric.csv" && n != "AB.csv")
+            .all(|(n, _)| n != "AB_geometric.csv")
     );
+    let (header, rows) = table(&geometric_csv);
+    assert_eq!(rows.len(), samples);
 
-    // The same trajectory, every sample in memory, and its output files.
-    let whole = both.whole();
-    let in_memory = report::output_files(&whole, "x", &cfg.text).unwrap();
-    assert!(
-        csv == file(&in_memory, "AB.csv"),
-        "the streamed CSV differs from the in-memory one"
-    );
-    assert!(
-        geometric_csv == file(&in_memory, "AB_geometric.csv"),
-        "the streamed geometric CSV differs from the in-memory one"
-    );
+    // Every row: the direct model at the sample's joint values (written with `{:e}`: the value
+    // itself), first order, exact, worst case and 3 sigma.
+    for (k, (row, q)) in rows
+        .iter()
+        .zip(joints_along(&run.chain, run.spec(), &run.settings))
+        .enumerate()
+    {
+        let d = chainacc::errors::direct(&g.model, &g.set, &q).unwrap();
+        let norms = |e: &chainacc::errors::PoseError| [e.position().norm(), e.orientation().norm()];
+        let expected: Vec<f64> = d
+            .linear
+            .0
+            .iter()
+            .copied()
+            .chain(norms(&d.linear))
+            .chain(d.exact.0.iter().copied())
+            .chain(norms(&d.exact))
+            .chain(d.worst_case.rows.0.iter().copied())
+            .chain([d.worst_case.position_norm, d.worst_case.orientation_norm])
+            .chain(d.three_sigma.0.iter().copied())
+            .chain([3.0 * d.sigma_norms[0], 3.0 * d.sigma_norms[1]])
+            .collect();
+        assert_eq!(row.len(), 2 + expected.len());
+        for (c, v) in expected.iter().enumerate() {
+            let cell: f64 = row[2 + c].parse().unwrap();
+            assert_near(
+                cell,
+                *v,
+                1e-12,
+                1e-9,
+                &format!("row {k}: {}", header[2 + c]),
+            );
+        }
+    }
 
-    // The turning values: the pose components and the two worst-case bounds (untimed: no time).
-    let names: Vec<&str> = full.turning.iter().map(|r| r.name.as_str()).collect();
+    // The turning values: the pose components and the two worst-case bounds (untimed: no time),
+    // each the first largest (smallest) value of its column, at a kept sample.
+    let names: Vec<&str> = t.turning.iter().map(|r| r.name.as_str()).collect();
     assert_eq!(
         names,
         [
@@ -93,66 +116,47 @@ fn streamed_equals_in_memory(cfg: &LoadedConfig, samples: usize) {
             "worst |delta|"
         ]
     );
-    assert_eq!(streamed.turning, full.turning);
-    assert!(streamed.rate_minima.is_empty() && full.rate_minima.is_empty());
-    assert_eq!(
-        file(&w.files, "AB_turning.csv"),
-        file(&in_memory, "AB_turning.csv")
-    );
-    // The summary's line of the geometric errors (largest bounds, where), from the kept samples.
-    let line = |a: &analysis::Analysis| {
-        report::summary(a, "x")
-            .lines()
-            .find(|l| l.contains("Geometric errors along the path"))
-            .map(String::from)
-            .expect("the geometric line")
-    };
-    assert_eq!(line(&w.analysis), line(&whole));
-
-    // Independently: each turning value is the first largest (smallest) value of its column of
-    // the streamed geometric CSV (written with `{:e}`: the value itself).
-    let (header, rows) = table(&geometric_csv);
-    assert_eq!(rows.len(), samples);
-    let column = |name: &str| header.iter().position(|h| h == name).expect(name);
+    assert!(t.rate_minima.is_empty());
     let columns = [
-        ("dx", "linear_dx_m"),
-        ("dy", "linear_dy_m"),
-        ("dz", "linear_dz_m"),
-        ("drx", "linear_drx_rad"),
-        ("dry", "linear_dry_rad"),
-        ("drz", "linear_drz_rad"),
-        ("worst |d|", "worstcase_norm_d_m"),
-        ("worst |delta|", "worstcase_norm_delta_rad"),
+        "linear_dx_m",
+        "linear_dy_m",
+        "linear_dz_m",
+        "linear_drx_rad",
+        "linear_dry_rad",
+        "linear_drz_rad",
+        "worstcase_norm_d_m",
+        "worstcase_norm_delta_rad",
     ];
-    for (name, col) in columns {
-        let c = column(col);
+    for (r, col) in t.turning.iter().zip(columns) {
+        let c = column(&header, col);
         let v: Vec<f64> = rows.iter().map(|r| r[c].parse().unwrap()).collect();
         let (hi, lo) = common::stream::first_extremes(&v);
-        let r = streamed.turning.iter().find(|r| r.name == name).unwrap();
-        assert_eq!((r.max.sample, r.max.value), (hi, v[hi]), "{name} max");
-        assert_eq!((r.min.sample, r.min.value), (lo, v[lo]), "{name} min");
-        let u: f64 = rows[hi][column("u")].parse().unwrap();
-        assert!((r.max.u - u).abs() <= 1e-6, "{name}: u {} vs {u}", r.max.u);
+        assert_eq!((r.max.sample, r.max.value), (hi, v[hi]), "{} max", r.name);
+        assert_eq!((r.min.sample, r.min.value), (lo, v[lo]), "{} min", r.name);
+        let u: f64 = rows[hi][column(&header, "u")].parse().unwrap();
+        assert!(
+            (r.max.u - u).abs() <= 1e-6,
+            "{}: u {} vs {u}",
+            r.name,
+            r.max.u
+        );
         assert_eq!(r.max.t, None);
-    }
-
-    // The kept samples are the in-memory samples of the same index, in path order.
-    let kept = common::stream::kept_samples_equal(streamed, full, |s| s.geometric.is_some());
-    for r in &streamed.turning {
         for e in [r.max, r.min] {
-            assert!(
-                streamed.sample(e.sample).is_some(),
-                "{} at {} not kept",
-                r.name,
-                e.sample
-            );
+            let s = common::stream::kept_sample(t, e.sample);
+            assert!(s.geometric.is_some());
         }
     }
+    // The summary's line of the geometric errors names the largest bounds.
+    assert!(
+        report::summary(&run.written.analysis, "x")
+            .lines()
+            .any(|l| l.contains("Geometric errors along the path"))
+    );
 
     // Every column the pose-error figure plots (the bounds, worst case, 3 sigma and exact, and the
     // signed components) has its smallest and largest value at a kept row, over the whole path
-    // and within each of the figure's stretches (FIGURE_BUCKETS equal ones).
+    // and within each of the figure's stretches.
     let plotted = common::stream::pose_error_columns(&header);
     assert_eq!(plotted.len(), 6 + 3 * 2, "{header:?}");
-    common::stream::stretch_extremes_kept(&header, &rows, &plotted, &kept);
+    common::stream::stretch_extremes_kept(&header, &rows, &plotted, &run.kept());
 }

@@ -4,7 +4,8 @@
 //!   PUMA 560);
 //! * [`compare`]: comparisons of slices and nalgebra matrices, finite differences;
 //! * [`json`]: numbers and strings out of JSON values;
-//! * [`stream`]: checks of a streamed trajectory against the same one held in memory;
+//! * [`stream`]: a long trajectory written into a folder, its CSV files read back, plain scans of
+//!   the kernels to compare with;
 //! * [`reference`]: the Pinocchio reference values and the comparison of a chain with them;
 //! * [`strategies`]: proptest strategies for random chains;
 //! * [`cli`]: running the real binary;

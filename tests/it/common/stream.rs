@@ -1,99 +1,122 @@
-//! Checks of a streamed trajectory against the same trajectory analysed in memory.
+//! Helpers for the tests of long trajectories (analysed block by block, keeping only some
+//! samples): the analysis written into a folder as `chainacc analyze` writes it, its CSV files
+//! read back, and the plain scans of the kernels they are compared with.
 
-use chainacc::analysis::settings::Settings;
+use chainacc::analysis::settings::{Settings, TrajectorySpec};
 use chainacc::analysis::stream::FIGURE_BUCKETS;
-use chainacc::analysis::{self, Sample, TrajectoryAnalysis, trajectory};
+use chainacc::analysis::{Sample, TrajectoryAnalysis};
 use chainacc::config::LoadedConfig;
+use chainacc::kinematics::trajectory::{self, PathPoint, PathSpec};
 use chainacc::model::Chain;
-use chainacc::report::{self, Written};
+use chainacc::report;
 
-/// The one trajectory of a config, streamed into a folder as `chainacc analyze` writes it, and
-/// the same trajectory analysed with every sample in memory (the path short trajectories take).
-pub struct StreamedAndHeld {
+/// The one trajectory of a config, analysed and written into a folder as `chainacc analyze`
+/// writes it (its per-sample CSV files streamed while it is analysed).
+pub struct Run {
     pub chain: Chain,
     pub settings: Settings,
-    /// The folder the streamed analysis wrote.
+    /// The folder written.
     pub dir: tempfile::TempDir,
-    pub written: Written,
-    pub full: TrajectoryAnalysis,
+    pub written: report::Written,
 }
 
-impl StreamedAndHeld {
-    /// The streamed trajectory (its kept samples only).
-    pub fn streamed(&self) -> &TrajectoryAnalysis {
+impl Run {
+    /// The trajectory (its kept samples only).
+    pub fn trajectory(&self) -> &TrajectoryAnalysis {
         &self.written.analysis.trajectories[0]
     }
 
-    /// The analysis with the trajectory held in memory (every sample), as the short path builds
-    /// it (for its output files).
-    pub fn whole(&self) -> analysis::Analysis {
-        analysis::Analysis {
-            trajectories: vec![self.full.clone()],
-            ..analysis::Analysis::head(&self.chain, &self.settings)
-        }
+    /// The trajectory's settings.
+    pub fn spec(&self) -> &TrajectorySpec {
+        &self.settings.trajectories[0]
+    }
+
+    /// The contents of file `name` of the folder.
+    pub fn read(&self, name: &str) -> Vec<u8> {
+        std::fs::read(self.dir.path().join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+    }
+
+    /// The indices of the kept samples.
+    pub fn kept(&self) -> Vec<usize> {
+        self.trajectory().samples.iter().map(|s| s.index).collect()
     }
 }
 
-/// Analyses the one trajectory of `cfg` (of `samples` samples) both ways; checks that it streams,
-/// that the streamed one keeps under a quarter of its samples and the held one every sample.
-pub fn stream_and_hold(cfg: &LoadedConfig, samples: usize) -> StreamedAndHeld {
-    stream_and_hold_keeping(cfg, samples, samples / 4)
-}
-
-/// As [`stream_and_hold`], the streamed trajectory keeping fewer than `kept_below` samples.
-pub fn stream_and_hold_keeping(
-    cfg: &LoadedConfig,
-    samples: usize,
-    kept_below: usize,
-) -> StreamedAndHeld {
+/// Analyses the one trajectory of `cfg` (of `samples` samples) into a new folder; checks that
+/// it keeps some of its samples only (fewer than `kept_below`), in path order, the first and the
+/// last among them, that its per-sample CSV files were streamed (not built in memory) and that
+/// no file is left under a temporary name.
+pub fn write(cfg: &LoadedConfig, samples: usize, kept_below: usize) -> Run {
     let (chain, settings) = cfg.resolve().unwrap();
-    let spec = &settings.trajectories[0];
-    assert!(analysis::stream::streams(spec));
+    assert!(chainacc::analysis::stream::streams(
+        &settings.trajectories[0]
+    ));
     let dir = tempfile::tempdir().unwrap();
     let written = report::write_analysis(&chain, &settings, "x", &cfg.text, dir.path()).unwrap();
-    let streamed = &written.analysis.trajectories[0];
-    assert_eq!(streamed.samples_total, samples);
-    assert!(streamed.reduced());
-    assert!(
-        streamed.samples_kept < kept_below,
-        "{}",
-        streamed.samples_kept
-    );
-    let full = trajectory::analyse_trajectory(&chain, spec, &settings).unwrap();
-    assert_eq!(full.samples.len(), samples);
-    StreamedAndHeld {
+    let run = Run {
         chain,
         settings,
         dir,
         written,
-        full,
+    };
+    let t = run.trajectory();
+    assert_eq!(t.samples_total, samples);
+    assert_eq!(t.samples_kept, t.samples.len());
+    assert!(t.reduced());
+    assert!(t.samples_kept < kept_below, "{} kept", t.samples_kept);
+    let kept = run.kept();
+    assert!(
+        kept.windows(2).all(|w| w[0] < w[1]),
+        "kept samples out of order"
+    );
+    assert_eq!((kept[0], *kept.last().unwrap()), (0, samples - 1));
+    let name = format!("{}.csv", t.name);
+    assert!(run.written.files.iter().all(|(n, _)| *n != name));
+    assert!(run.written.paths.contains(&run.dir.path().join(&name)));
+    for e in std::fs::read_dir(run.dir.path()).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        assert!(!name.starts_with('.'), "{name} left behind");
+    }
+    run
+}
+
+/// The joint values of every sample of `spec` from the kinematics alone: the whole path followed
+/// at once (`trajectory::follow`, IK warm-started sample after sample), or a joint path's given
+/// values; with the waypoints' path parameters and tool-point targets.
+pub fn joints_along(chain: &Chain, spec: &TrajectorySpec, settings: &Settings) -> Vec<Vec<f64>> {
+    let waypoints = trajectory::sample(&spec.path, spec.samples).unwrap();
+    match &spec.path {
+        PathSpec::Cartesian(_) => {
+            let targets: Vec<nalgebra::Vector3<f64>> = waypoints
+                .iter()
+                .map(|w| match &w.at {
+                    PathPoint::Position(p) => *p,
+                    PathPoint::Joints(_) => unreachable!("a tool-point path"),
+                })
+                .collect();
+            trajectory::follow(chain, &targets, &spec.choice, &settings.ik)
+                .unwrap()
+                .into_iter()
+                .map(|s| s.q)
+                .collect()
+        }
+        PathSpec::Joint(_) => waypoints
+            .into_iter()
+            .map(|w| match w.at {
+                PathPoint::Joints(q) => q,
+                PathPoint::Position(_) => unreachable!("a joint path"),
+            })
+            .collect(),
     }
 }
 
-/// Every kept sample of `streamed` is the sample of the same index of `full` (compared as JSON:
-/// every field), in path order, and passes `each`; returns the kept indices.
-pub fn kept_samples_equal(
-    streamed: &TrajectoryAnalysis,
-    full: &TrajectoryAnalysis,
-    each: impl Fn(&Sample) -> bool,
-) -> Vec<usize> {
-    let mut prev = None;
-    for s in &streamed.samples {
-        assert!(
-            prev.is_none_or(|p| p < s.index),
-            "sample {} out of order",
-            s.index
-        );
-        prev = Some(s.index);
-        assert!(each(s), "sample {}", s.index);
-        assert_eq!(
-            serde_json::to_value(s).unwrap(),
-            serde_json::to_value(&full.samples[s.index]).unwrap(),
-            "sample {}",
-            s.index
-        );
-    }
-    streamed.samples.iter().map(|s| s.index).collect()
+/// Asserts that `a` is `b` to `rel` relative to the larger of `|b|` and `floor`.
+#[track_caller]
+pub fn assert_near(a: f64, b: f64, rel: f64, floor: f64, what: &str) {
+    assert!(
+        (a - b).abs() <= rel * b.abs().max(floor),
+        "{what}: {a} vs {b} (relative {rel})"
+    );
 }
 
 /// The rows of a CSV text (header first), split at commas (numbers only, or text without commas).
@@ -105,6 +128,12 @@ pub fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
         .map(|l| l.split(',').map(String::from).collect())
         .collect();
     (header, rows)
+}
+
+/// The position of column `name` in `header`.
+#[track_caller]
+pub fn column(header: &[String], name: &str) -> usize {
+    header.iter().position(|h| h == name).expect(name)
 }
 
 /// The contents of file `name` among `files` (as [`report::output_files`] returns them).
@@ -135,10 +164,15 @@ pub fn stretch_extremes_kept(
             let values = || {
                 range
                     .clone()
+                    .filter(|&k| !rows[k][c].is_empty())
                     .map(|k| (k, rows[k][c].parse::<f64>().unwrap()))
             };
-            let lo = values().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            let hi = values().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+            let (Some(lo), Some(hi)) = (
+                values().min_by(|a, b| a.1.total_cmp(&b.1)),
+                values().max_by(|a, b| a.1.total_cmp(&b.1)),
+            ) else {
+                continue;
+            };
             for (k, v) in [lo, hi] {
                 assert!(
                     kept.iter()
@@ -180,4 +214,11 @@ pub fn pose_error_columns(header: &[String]) -> Vec<usize> {
         })
         .map(|(c, _)| c)
         .collect()
+}
+
+/// The sample of index `index` among the kept ones.
+#[track_caller]
+pub fn kept_sample(t: &TrajectoryAnalysis, index: usize) -> &Sample {
+    t.sample(index)
+        .unwrap_or_else(|| panic!("sample {index} not kept"))
 }

@@ -1,98 +1,70 @@
-//! One trajectory: warm-started IK at every sample and the allowed joint errors along the path
-//! (the paper's Figs. 5-10), with warnings about branch switches, limits and singularities; when
-//! it is timed, the motion at every sample ([`super::motion`]).
+//! The samples of a trajectory, a block of them at a time: the waypoints, the tool points and the
+//! joint values (IK warm-started from the sample before the block, the minimum-norm path of a
+//! timed redundant chain, or the given joint values of a joint-space path), and at each sample the
+//! allowed joint errors by every method, the certified ones and the geometric errors.
 
-use crate::analysis::branches::{best, every_branch};
 use crate::analysis::point::certified;
-use crate::analysis::result::{Sample, TrajectoryAnalysis};
+use crate::analysis::result::Sample;
 use crate::analysis::settings::{Settings, TrajectorySpec};
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::kinematics;
 use crate::kinematics::ik::IkSolution;
 use crate::kinematics::trajectory::{self, PathPoint, PathSpec, Waypoint};
-use crate::kinematics::{fk, jacobian, motion};
+use crate::kinematics::{fk, jacobian};
 use crate::model::Chain;
 use crate::tolerance;
 use nalgebra::{Matrix6xX, Vector3};
 use rayon::prelude::*;
 
-/// Samples the trajectory, solves IK along it (tool-point paths) and computes the allowed joint
-/// errors at every sample.
-///
-/// # Errors
-/// A sample where IK does not converge, or a path that cannot be sampled; the message names the
-/// trajectory.
-pub fn analyse_trajectory(
+/// Samples computed at once along a trajectory that keeps only some of its samples (rounded up to
+/// whole figure buckets), and the blocks in which every branch of an `all_branches` trajectory is
+/// followed.
+pub(crate) const BLOCK: usize = 1 << 13;
+
+/// A block's waypoints, tool points and joint values.
+pub(crate) type BlockIk = (
+    Vec<trajectory::Waypoint>,
+    Vec<Vector3<f64>>,
+    Vec<IkSolution>,
+);
+
+/// The waypoints of samples `start..start + block` of `t` (clipped to the path), their tool
+/// points and joint values: along a Cartesian path IK warm-started from `prev` (the solution at
+/// the sample before `start`, and its path parameter), or for a timed path of a redundant chain
+/// the minimum-norm path continued from it; the given joint values along a joint-space one.
+pub(crate) fn block_ik(
     chain: &Chain,
     t: &TrajectorySpec,
     settings: &Settings,
-) -> Result<TrajectoryAnalysis> {
-    let what = format!("trajectory '{}'", t.name);
-    let err = |e: Error| Error::InvalidInput(format!("{what}: {e}"));
-    let waypoints = trajectory::sample(&t.path, t.samples).map_err(err)?;
-    let mut branch_table = Vec::new();
-    let (positions, solutions): (Vec<Vector3<f64>>, Vec<IkSolution>) = match &t.path {
+    start: usize,
+    block: usize,
+    prev: Option<(&IkSolution, f64)>,
+) -> Result<BlockIk> {
+    let total = t.samples;
+    let range = start..(start + block).min(total);
+    let waypoints = trajectory::sample_range(&t.path, total, range)?;
+    let (positions, solutions) = match &t.path {
         PathSpec::Cartesian(_) => {
             let targets = targets_of(&waypoints);
-            let sols = if t.timing.is_some() && motion::uses_minimum_norm(chain) {
-                // Timed, redundant: the path whose joint rates are the minimum-norm ones.
-                super::motion::minimum_norm_solutions(
+            let sols = if t.timing.is_some() && kinematics::motion::uses_minimum_norm(chain) {
+                crate::analysis::motion::minimum_norm_block(
                     chain,
                     t,
+                    start,
                     &waypoints,
                     &targets[0],
+                    prev,
                     &settings.ik,
-                )
+                )?
             } else {
-                trajectory::follow(chain, &targets, &t.choice, &settings.ik)
-            }
-            .map_err(err)?;
-            if t.all_branches {
-                branch_table = every_branch(chain, &t.path, t.samples, settings).map_err(err)?;
-            }
+                let prev = prev.map(|(sol, _)| sol);
+                trajectory::follow_from(chain, &targets, prev, start, &t.choice, &settings.ik)?
+            };
             (targets, sols)
         }
         PathSpec::Joint(_) => given_joints(chain, &waypoints),
     };
-    let s = trajectory::arc_length(&positions);
-    let mut samples =
-        samples_along(chain, 0, &waypoints, &positions, &solutions, &s, settings).map_err(err)?;
-    let timing = match &t.timing {
-        Some(spec) => Some(
-            super::motion::timed(chain, t, spec, &waypoints, &mut samples, &settings.ik)
-                .map_err(err)?,
-        ),
-        None => None,
-    };
-    if let Some(g) = &settings.geometric {
-        super::trajectory_errors::add_motion_errors(g, &mut samples).map_err(err)?;
-        super::trajectory_errors::add_allowed_rates(g, settings.scales.as_deref(), &mut samples)
-            .map_err(err)?;
-    }
-    let rate_minima = super::trajectory_errors::rate_minima(&samples);
-    let turning = settings
-        .geometric
-        .as_ref()
-        .map(|_| super::trajectory_errors::turning_values(&samples))
-        .unwrap_or_default();
-    let mut stats = super::path_stats::PathStats::default();
-    stats.add(chain, t.kind, &samples);
-    let warnings = stats.warnings(t.kind);
-    let best_branch = best(&branch_table);
-    Ok(TrajectoryAnalysis {
-        name: t.name.clone(),
-        kind: t.kind.name(),
-        samples_total: samples.len(),
-        samples_kept: samples.len(),
-        samples,
-        largest_step: stats.largest_step,
-        warnings,
-        branch_table,
-        best_branch,
-        timing,
-        turning,
-        rate_minima,
-        conditioning: stats.conditioning,
-    })
+    Ok((waypoints, positions, solutions))
 }
 
 /// The tool-point targets of a Cartesian path's waypoints.
