@@ -4,7 +4,7 @@
 //! - a trajectory of at most [`KEPT_SAMPLES`] samples keeps every sample;
 //! - a longer one keeps [`KEPT_SAMPLES`] evenly spaced samples (and the last one), in each of
 //!   [`FIGURE_BUCKETS`] equal stretches of the path the samples holding the minimum and the
-//!   maximum of every plotted quantity ([`quantities`]), so that no narrow dip (near a
+//!   maximum of every plotted quantity, so that no narrow dip (near a
 //!   singularity) disappears from a figure, and the samples its warnings, motion peaks, turning
 //!   values and rate minima name (given by the running reductions).
 

@@ -118,7 +118,8 @@ impl RunningTorqueTurning {
         extreme_samples(&self.extremes)
     }
 
-    /// The turning values of every sample added, in report order (see [`quantities`]).
+    /// The turning values of every sample added, in report order (per joint `tau`, `dtau`,
+    /// `dtau_worst`, `dqdd`, then the tool's `dax`, `day`, `daz`).
     pub fn turning(&self) -> Vec<Turning> {
         self.quantities
             .iter()

@@ -60,7 +60,7 @@ fn a_timed_joint_path_to_and_fro_keeps_every_stretchs_torque_extremes() {
 /// Without parameter errors: the nominal torques only (their columns, turning values, curve).
 #[test]
 fn a_timed_line_with_dynamics_and_no_errors_has_its_nominal_torques() {
-    torques_are_the_inverse_dynamics(&rrr_along(LINE, 5_000, "dynamics: {}\n"), 5_000);
+    torques_are_the_inverse_dynamics(&rrr_along(LINE, 16_000, "dynamics: {}\n"), 16_000);
 }
 
 /// The lines of `text` from the one starting with `from` up to (without) the first one after it

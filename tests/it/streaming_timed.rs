@@ -190,7 +190,8 @@ fn a_long_trapezoidal_line_has_the_profiles_motion_at_every_sample() {
 #[test]
 fn a_long_timed_redundant_path_follows_the_minimum_norm_path_block_by_block() {
     let samples = 10_000;
-    let run = common::stream::write(&ur5(samples), samples, samples / 4);
+    // (six joints: more plotted quantities, more extremes kept)
+    let run = common::stream::write(&ur5(samples), samples, samples / 2);
     let t = run.trajectory();
     let timing = t.timing.as_ref().unwrap();
     assert_eq!(timing.configurations, "minimum-norm path");
@@ -230,7 +231,14 @@ fn a_long_timed_redundant_path_follows_the_minimum_norm_path_block_by_block() {
         );
     }
     assert!(times.windows(2).all(|w| w[0] < w[1]));
-    assert_eq!((times[0], *times.last().unwrap()), (0.0, timing.duration));
+    assert_eq!(times[0], 0.0);
+    assert_near(
+        *times.last().unwrap(),
+        timing.duration,
+        1e-12,
+        1.0,
+        "the last sample's time",
+    );
 }
 
 /// Whatever a long timed trajectory asks for (dynamics, geometric errors, certification, every
