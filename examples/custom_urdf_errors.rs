@@ -6,6 +6,7 @@
 //!
 //! Run from anywhere: `cargo run --release --example custom_urdf_errors`.
 
+use chainacc::config;
 use chainacc::errors::{self, ErrorModel};
 use chainacc::urdf::{ChainSpec, chain_from_str};
 use std::io::Write;
@@ -43,7 +44,7 @@ shoulder.q: 0.01 deg          # the shoulder's zero is off by 0.01 deg
 pub fn run(out: &mut dyn Write) -> Result<(), Box<dyn std::error::Error>> {
     let chain = chain_from_str(ARM, "planar_rr.urdf", &ChainSpec::default())?;
     let model = ErrorModel::new(&chain)?;
-    let set = errors::file::parse(model.catalogue(), ERRORS, "errors.yaml")?;
+    let set = config::params_file::parse(model.catalogue(), ERRORS, "errors.yaml")?;
     let q = [30f64.to_radians(), 60f64.to_radians()];
     let d = errors::direct(&model, &set, &q)?;
 

@@ -108,7 +108,7 @@ fn torques_are_the_inverse_dynamics(cfg: &LoadedConfig, samples: usize) {
         assert_eq!(row[0], s.index as f64);
         assert_eq!(row[column("t_s")], m.t);
         let fast = dynamics::rnea(&d.model, &mut ws, &s.q, &m.qd, &m.qdd).to_vec();
-        let base = dynamics::rnea_base_frame(&d.model, &mut ws, &s.q, &m.qd, &m.qdd).to_vec();
+        let base = common::rnea::rnea_base_frame(&d.model, &s.q, &m.qd, &m.qdd, true);
         for j in 0..n {
             let name = &chain.joints()[j].name;
             let tau = row[column(&format!("{name}_tau"))];
