@@ -116,7 +116,8 @@ pub enum ErrorKind {
 
 /// An error from expanding a xacro document.
 ///
-/// Its `Display` is one line: `FILE:LINE: MESSAGE`, where `FILE` is relative
+/// Its `Display` is one line (control characters escaped, a newline as `\n`):
+/// `FILE:LINE: MESSAGE`, where `FILE` is relative
 /// to the directory of the top-level document when it lies below it, and the
 /// message names the offending property, macro, arg or expression. When the
 /// error happened inside macro calls, the chain of calls follows in brackets.
@@ -134,8 +135,25 @@ struct Inner {
 
 impl std::fmt::Display for XacroError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}{}{}", self.0.prefix, self.0.kind, self.0.trail)
+        f.write_str(&one_line(&format!(
+            "{}{}{}",
+            self.0.prefix, self.0.kind, self.0.trail
+        )))
     }
+}
+
+/// The text with its control characters escaped (a newline as `\n`): an expression quoted from
+/// text content may span lines, and a message stays on one line.
+fn one_line(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_debug().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 impl std::error::Error for XacroError {}
@@ -196,7 +214,7 @@ impl XacroError {
     /// The message without the location: what went wrong, then the macro
     /// call chain in brackets when there is one.
     pub fn message(&self) -> String {
-        format!("{}{}", self.0.kind, self.0.trail)
+        one_line(&format!("{}{}", self.0.kind, self.0.trail))
     }
 
     /// Takes the error apart into its kind.

@@ -123,6 +123,21 @@ impl Lcg {
 }
 
 #[test]
+fn an_expression_over_several_lines_is_quoted_on_one_line() {
+    let e = expand_str(
+        "<robot>\n<a>$(find x\ny</a>\n</robot>",
+        Path::new("f.xacro"),
+        &XacroOptions::default(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "f.xacro:2: cannot evaluate '$(find x\\ny': invalid expression: $(find x\\ny"
+    );
+    assert_eq!(e.line(), Some(2));
+}
+
+#[test]
 fn malformed_input_gives_errors_not_panics() {
     let opts = XacroOptions::default();
     let cases = [
@@ -136,6 +151,9 @@ fn malformed_input_gives_errors_not_panics() {
         "<xacro:macro/>",
         "<robot><xacro:macro/></robot>",
         "<robot><xacro:insert_block/></robot>",
+        // an unclosed `$(` in text content quotes the text after it, newlines included (found
+        // by the fuzz target): the message escapes them
+        "<robot>\n<a>$(find x\ny</a>\n</robot>",
         "<robot><xacro:insert_block name=\"x\"/></robot>",
         "<robot><xacro:if/></robot>",
         "<robot><xacro:property/></robot>",
@@ -199,6 +217,8 @@ fn malformed_input_gives_errors_not_panics() {
         for input in [mutated.as_ref(), wrapped.as_str()] {
             if let Err(e) = expand_str(input, Path::new("fuzz.xacro"), &opts) {
                 assert!(!e.to_string().contains("panicked"), "{e}");
+                assert!(!e.to_string().contains('\n'), "multi-line error {e}");
+                assert!(!e.message().contains('\n'), "multi-line message {e}");
             }
         }
     }
