@@ -4,9 +4,11 @@
 use super::args::*;
 use super::progress::Progress;
 use anyhow::{Context, Result, bail};
+use chainacc::batch::map::merge::Parts;
+use chainacc::batch::map::record::MapRecord;
 use chainacc::batch::map::{self, Domain, MapSpec, Shard};
 use chainacc::kinematics::ik::{self, IkOptions};
-use chainacc::report::map::{self as map_report, MapRecord};
+use chainacc::report::map as map_report;
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -139,7 +141,7 @@ pub(crate) fn merge_cmd(parts: &[PathBuf], out: &Path, json: bool, deg: bool) ->
     }) {
         bail!("--out {} is one of the parts", out.display());
     }
-    let record = map_report::merge(parts, out)?;
+    let record = map_report::write_merged(&Parts::read(parts)?, out)?;
     print_record(&record, out, json, deg)
 }
 

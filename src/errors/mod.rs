@@ -37,7 +37,9 @@
 //! - [`inverse`]: minimum-norm parameter errors, allowed parameter errors.
 //! - [`statistical`]: statistical tolerances for a yield, and their Monte Carlo check.
 //! - [`identify`]: identifiability over many configurations.
+//! - [`dh`]: how closely the modified DH table agrees with the product of exponentials.
 
+pub mod dh;
 pub mod direct;
 pub mod file;
 pub mod identify;

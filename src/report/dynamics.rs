@@ -193,11 +193,9 @@ pub fn torque_errors_json(e: &TorqueErrors) -> Value {
 fn coefficient(c: f64) -> String {
     let a = c.abs();
     if (1e-3..1e4).contains(&a) {
-        let s = format!("{a:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
+        super::number::trimmed(&super::number::fixed(a, 6))
     } else {
-        format!("{a:.5e}")
+        super::number::sci(a, 5)
     }
 }
 
@@ -224,11 +222,7 @@ fn combination(lead: &str, terms: &[(usize, f64)], names: &[String]) -> String {
 
 /// A value: fixed with 6 decimals between 1e-3 and 1e4 (and for 0), else in exponent form.
 fn number(v: f64) -> String {
-    if v == 0.0 || (1e-3..1e4).contains(&v.abs()) {
-        format!("{v:.6}")
-    } else {
-        format!("{v:.6e}")
-    }
+    super::number::fixed_or_sci(v, 6, 6, 1e-3, 1e4)
 }
 
 /// The base parameters in words: the rank, the parameters with no effect, the ones that cannot be

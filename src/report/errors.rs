@@ -5,6 +5,7 @@
 //! axis-direction change `dk` is printed as the angle it turns the axis by (its value in rad).
 //! JSON is SI (m, rad) and says so.
 
+use super::number::{fixed, percent};
 use super::tables::table;
 use crate::analysis::geometric::GeometricResult;
 use crate::errors::direct::{Direct, PoseError, Share as Part};
@@ -156,8 +157,8 @@ pub(crate) fn share_rows(shares: &[Part], top: usize) -> Vec<Vec<String>> {
         sum += s.share;
         rows.push(vec![
             s.parameter.clone(),
-            format!("{:.1}", 100.0 * s.share),
-            format!("{:.1}", 100.0 * sum),
+            percent(s.share, 1),
+            percent(sum, 1),
         ]);
     }
     rows
@@ -174,7 +175,7 @@ pub(crate) fn allowed_rows(u: ErrorUnits, g: &GeometricResult) -> Vec<Vec<String
     let mut h = vec!["parameter".to_string(), "unit".into()];
     h.extend(applies.iter().map(|a| a.method.name().replace('-', " ")));
     if let Some(s) = &g.statistical {
-        h.push(format!("sigma ({:.2} %)", 100.0 * s.probability));
+        h.push(format!("sigma ({} %)", percent(s.probability, 2)));
         h.push("worst case, same shape".into());
     }
     let mut rows = vec![h];
@@ -255,22 +256,22 @@ pub(crate) fn inverse_notes(g: &GeometricResult) -> Vec<String> {
     if let Some(s) = &g.statistical {
         out.push(format!(
             "Statistical (the sigma column, shaped like equal effects): the tightest limited row's \
-             limit is {:.2} of its standard deviations, and all the rows hold at once with \
-             probability >= {:.4} % (Sidak's bound); 3 sigma is {:.3} times the worst-case \
+             limit is {} of its standard deviations, and all the rows hold at once with \
+             probability >= {} % (Sidak's bound); 3 sigma is {} times the worst-case \
              tolerance of the same shape.",
-            s.z,
-            100.0 * s.joint_probability_bound,
-            s.ratio
+            fixed(s.z, 2),
+            percent(s.joint_probability_bound, 4),
+            fixed(s.ratio, 3)
         ));
     }
     if let Some(mc) = &g.monte_carlo {
         out.push(format!(
             "Monte Carlo check ({} samples of normal errors with these sigmas, exact model, seed \
-             {}): {:.3} % of the tool poses within every limit (standard error {:.3} %).",
+             {}): {} % of the tool poses within every limit (standard error {} %).",
             mc.samples,
             mc.seed,
-            100.0 * mc.within_all,
-            100.0 * mc.standard_error
+            percent(mc.within_all, 3),
+            percent(mc.standard_error, 3)
         ));
     }
     out
@@ -403,15 +404,7 @@ pub fn identify_json(chain: &Chain, model: &str, seed: u64, id: &Identification)
 
 /// `v` with six decimals, without a minus sign on a zero.
 fn six(v: f64) -> String {
-    let s = format!("{v:.6}");
-    if s.trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        s.trim_start_matches('-').to_string()
-    } else {
-        s
-    }
+    super::number::fixed_no_minus_zero(v, 6)
 }
 
 fn xyz_rpy(p: &Pose) -> ([f64; 3], [f64; 3]) {
@@ -419,6 +412,10 @@ fn xyz_rpy(p: &Pose) -> ([f64; 3], [f64; 3]) {
     let (r, pi, y) = p.rotation.euler_angles();
     ([t.x, t.y, t.z], [r, pi, y])
 }
+
+/// The random configurations over which `info --dh` compares the DH table with the product of
+/// exponentials.
+const DH_CHECK_CONFIGURATIONS: usize = 20;
 
 /// The text of `chainacc info --dh`: the modified DH table, its base and tool transforms, and the
 /// largest difference of its forward kinematics from the product of exponentials.
@@ -476,21 +473,14 @@ pub fn dh_text(chain: &Chain, deg: bool) -> String {
     }
     out.push_str(&table(&rows, 2));
     out.push_str(&pose("T_tool (the tool frame in DH frame n)", &t.tool));
-    let qs = crate::errors::identify::random_configurations(chain, 20, 1);
-    let gap = qs
-        .iter()
-        .map(|q| {
-            (t.tool_pose(chain, q).to_homogeneous()
-                - crate::kinematics::fk::tool_pose(chain, q).to_homogeneous())
-            .amax()
-        })
-        .fold(0.0f64, f64::max);
+    let gap = crate::errors::dh::largest_gap(chain, &t, DH_CHECK_CONFIGURATIONS, 1);
     let _ = writeln!(
         out,
         "  z_i along the URDF axis (+q turns about +z_i); x_i along the common normal, the direction \
          nearer the previous x (theta in (-90, 90] deg); parallel axes: the normal through the \
          previous origin (d = 0) and beta.\n  DH forward kinematics = product of exponentials to \
-         {gap:.1e} (largest entry of T over 20 random configurations)"
+         {} (largest entry of T over {DH_CHECK_CONFIGURATIONS} random configurations)",
+        super::number::sci(gap, 1)
     );
     out
 }

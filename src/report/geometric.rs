@@ -32,7 +32,7 @@ fn top_shares(shares: &[Share], k: usize) -> String {
         .iter()
         .take(k)
         .filter(|s| s.share > 0.0)
-        .map(|s| format!("{} {:.1} %", s.parameter, 100.0 * s.share))
+        .map(|s| format!("{} {} %", s.parameter, super::number::percent(s.share, 1)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -248,6 +248,7 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
                     .collect(),
             })
             .collect(),
+        categories: Vec::new(),
     };
     Some(Figure {
         title: format!(
@@ -330,15 +331,19 @@ fn component_panel(a: &Analysis, t: &TrajectoryAnalysis, k: usize) -> Panel {
                     .collect(),
             })
             .collect(),
+        categories: Vec::new(),
     }
 }
 
 /// The most parameters a Pareto figure shows.
 const PARETO_BARS: usize = 10;
 
+/// The colour of the bars of a Pareto figure.
+const PARETO_BAR_COLOR: [u8; 3] = [86, 180, 233];
+
 /// The Pareto figure of a point: each parameter's share of the variance of `|d|^2` and of
-/// `|delta|^2`, as bars (outlined, largest first, at most [`PARETO_BARS`]) with the cumulative
-/// share; `None` without geometric errors.
+/// `|delta|^2`, as filled bars (largest first, at most [`PARETO_BARS`]) named under the x axis,
+/// with the cumulative share as a line; `None` without geometric errors.
 pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
     let g = p.geometric.as_ref()?;
     let c = &g.direct.contributions;
@@ -354,9 +359,9 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             .map(|(k, s)| {
                 let (x, h) = (k as f64 + 1.0, 100.0 * s.share);
                 Series {
-                    name: s.parameter.clone(),
-                    color: joint_color(s.column),
-                    dash: Dash::Solid,
+                    name: "share of the variance".into(),
+                    color: PARETO_BAR_COLOR,
+                    dash: Dash::Bar,
                     right_axis: false,
                     points: vec![
                         (x - 0.3, Some(0.0)),
@@ -369,9 +374,9 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             .collect();
         let mut sum = 0.0;
         series.push(Series {
-            name: "cumulative".into(),
+            name: "cumulative share".into(),
             color: [0, 0, 0],
-            dash: Dash::Dashed,
+            dash: Dash::Solid,
             right_axis: false,
             points: shown
                 .iter()
@@ -390,6 +395,7 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             note: None,
             series,
             markers: Vec::new(),
+            categories: shown.iter().map(|s| s.parameter.clone()).collect(),
         }
     };
     Some(Figure {
@@ -397,7 +403,7 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             "{}: each parameter's share of the pose error (Pareto)",
             p.name
         ),
-        x_label: "rank of the parameter".into(),
+        x_label: "error parameter, largest share first".into(),
         width: WIDTH,
         height: CONTRIBUTIONS_HEIGHT,
         columns: 1,

@@ -1,34 +1,50 @@
 //! Reports: everything the user reads. The terminal summary, one CSV per trajectory, a
 //! corner-table CSV per point, a JSON summary, figures (PNG and SVG), one self-contained HTML
 //! page, all written so that a failed run leaves no half-written file; and the text and JSON of
-//! the single commands (`info`, `fk`, `ik`, `tolerance`). The report only formats: every number
-//! comes from [`crate::analysis`] or the floors below it.
+//! the single commands (`info`, `fk`, `ik`, `tolerance`, `errors`, `identify`, `dynamics`, `map`).
+//! The report only formats: every number comes from [`crate::analysis`] or the floors below it.
 //!
 //! Text and CSV use the display units and name them in every header; JSON is always SI (m, rad)
 //! and says so.
 //!
-//! - [`tables`]: the display context and the rows of every table, shared by text and HTML.
-//! - `summary`: the terminal summary of `analyze`.
-//! - [`commands`]: the text and JSON of the single commands (`tolerance`'s in `tolerance`).
-//! - [`dynamics`]: the text and JSON of `chainacc dynamics`, the base parameters, the allowed
-//!   inertial errors.
-//! - [`errors`]: the text and JSON of `errors`, `identify` and `info --dh`.
-//! - [`html`]: the HTML report.
-//! - [`geometric`]: the `geometric_errors:` tables, CSV and figure of `analyze`.
-//! - `files`: the corner CSV, the JSON and the list of every output file.
-//! - `trajectory_csv`: a trajectory's CSV, in memory or streamed; `fixed`: its numbers' text.
-//! - `staging`: writing the output files all or none, streamed ones included; `write_analysis`.
-//! - [`plot`]: the figures.
+//! # How it is organised: by topic, on shared format machinery
+//! A **topic** file holds everything about one kind of result, in every format it appears in
+//! (terminal text, CSV, JSON, the rows the HTML page shows, its figure). The **format** files
+//! beneath them know nothing of robots: they turn numbers and rows into text, markup and pixels.
+//! Imports run one way: topic files use format files, never the reverse, and no topic file
+//! imports another topic file except the shared row builders of [`tables`].
+//!
+//! Format machinery:
+//! - `number`: the text of every number (fixed, exponent, significant digits, percent, the fast
+//!   CSV writer); nothing else in `report/` formats a number itself.
+//! - [`tables`]: the display context of a chain (units, decimals), aligned text tables, and the
+//!   rows of the tolerance, branch, corner and trajectory tables shared by text and HTML.
+//! - `trajectory_csv`: the CSV cells and rows, in memory or streamed.
+//! - [`plot`]: figures (panels, series, heat maps; PNG and SVG).
+//! - [`html`]: the HTML markup and the pages (the analysis report, the map page).
+//! - `files`, `staging`: the list of output files and writing them all or none
+//!   (`write_analysis`).
+//!
+//! Topics:
+//! - `summary`: the full terminal summary of `analyze` (`--verbose`: the paper's Tables 1-3 with
+//!   every corner); `brief`: its default, a screenful.
+//! - [`commands`] (`info`, `fk`, `ik`), `tolerance` (`tolerance`).
+//! - [`errors`]: `errors`, `identify` and `info --dh`; [`geometric`]: the `geometric_errors:`
+//!   part of `analyze`.
+//! - [`motion_errors`], `turning`: the motion errors and turning values along a trajectory.
+//! - [`dynamics`]: `chainacc dynamics`, the base parameters, the allowed inertial errors;
+//!   [`torques`]: the `dynamics:` part of `analyze`.
+//! - [`map`]: the files of a map (`map.csv`, `map.json`, `map.html`, the heat map).
 
 pub mod commands;
 pub mod dynamics;
 pub mod errors;
 mod files;
-mod fixed;
 pub mod geometric;
 pub mod html;
 pub mod map;
 pub mod motion_errors;
+mod number;
 pub mod plot;
 mod staging;
 mod summary;

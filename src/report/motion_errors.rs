@@ -12,7 +12,7 @@ use serde_json::{Value, json};
 use std::fmt::Write;
 
 fn g(v: f64) -> String {
-    format!("{v:.4e}")
+    super::number::sci(v, 4)
 }
 
 fn part_cells(what: &str, p: &Part) -> Vec<String> {

@@ -16,13 +16,9 @@ use std::fmt::Write as _;
 /// Height of a torque figure per row of panels (px).
 const ROW_HEIGHT: u32 = 260;
 
-/// A value with 4 significant decimals, in exponent form outside `1e-3 .. 1e5`.
+/// A value with 4 decimals, in exponent form outside `1e-3 .. 1e5`.
 fn num(v: f64) -> String {
-    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) {
-        format!("{v:.4}")
-    } else {
-        format!("{v:.4e}")
-    }
+    super::number::fixed_or_sci(v, 4, 4, 1e-3, 1e5)
 }
 
 /// The rows of one state's torque table: joint, tau, and with errors linear, worst case, RSS,
@@ -309,6 +305,7 @@ pub fn trajectory_figure(d: &DynamicsAnalysis, names: &[String], t: &TrajectoryT
                         turning_markers(r, joint_color(i), x, |v| v)
                     })
                     .collect(),
+                categories: Vec::new(),
             }
         })
         .collect::<Vec<_>>();

@@ -162,7 +162,7 @@ impl<'a> Cells<'a> {
         if !std::mem::take(&mut self.first) {
             self.out.push(b',');
         }
-        super::fixed::push_fixed(self.out, v, decimals);
+        super::number::push_fixed(self.out, v, decimals);
     }
 }
 

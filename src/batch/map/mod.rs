@@ -11,8 +11,12 @@
 //! - `compute`: the cells.
 //! - [`summary`]: statistics over the cells (min, median, max per joint; shares singular and
 //!   unreachable).
+//! - [`record`]: what a map's files hold: `map.json`'s record and the rows of `map.csv`.
+//! - [`merge`]: joining shards: checking that parts cover the map once, reading their rows back.
 
 mod compute;
+pub mod merge;
+pub mod record;
 pub mod spec;
 pub mod summary;
 

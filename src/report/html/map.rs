@@ -9,22 +9,14 @@
 
 use super::markup::{Cell, escape, num, table, txt};
 use super::{inline_svg, page_end, page_start};
-use crate::report::map::{AxisRecord, MapRecord};
+use crate::batch::map::record::{AxisRecord, MapRecord};
 use crate::report::plot::Rendered;
 use crate::tolerance::{NEAR_SINGULAR_CONDITION, Row};
 use std::fmt::Write as _;
 
 /// A value with 6 significant digits (exponent form outside `1e-4 .. 1e6`).
 fn sig(v: f64) -> String {
-    let a = v.abs();
-    if v == 0.0 {
-        "0".into()
-    } else if (1e-4..1e6).contains(&a) {
-        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        format!("{v:.5e}")
-    }
+    crate::report::number::significant(v, 6)
 }
 
 /// The display factor and unit of an allowed error or a joint value in SI unit `unit`: rad in
@@ -227,7 +219,7 @@ fn configuration(r: &MapRecord, out: &mut String) {
 fn statistics(r: &MapRecord, out: &mut String) {
     let s = &r.summary;
     out.push_str("<h2 id=\"statistics\">Statistics</h2>\n");
-    let pct = |x: f64| format!("{:.2}", 100.0 * x);
+    let pct = |x: f64| crate::report::number::percent(x, 2);
     let rows = vec![
         (
             None,

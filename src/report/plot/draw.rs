@@ -115,6 +115,13 @@ fn draw_legend<DB: DrawingBackend>(
         let y = 6 * k + r as i32 * row_h + row_h / 2;
         for (entry, ew) in row {
             match entry {
+                LegendEntry::Line(s) if s.dash == Dash::Bar => {
+                    let (h, inset) = (8 * k, 8 * k);
+                    legend.draw(&Rectangle::new(
+                        [(x + inset, y - h), (x + swatch - inset, y + h)],
+                        rgb(s.color).filled(),
+                    ))?;
+                }
                 LegendEntry::Line(s) => {
                     let style = rgb(s.color).stroke_width(LINE_WIDTH * k as u32);
                     for (a, b) in dash_segments(s.dash, k, x, x + swatch) {

@@ -38,13 +38,16 @@ pub enum Dash {
     Dashed,
     /// Short dashes.
     Dotted,
+    /// Not a line but a filled bar: the points outline the shape, filled with the colour (its
+    /// legend entry is a filled box).
+    Bar,
 }
 
 impl Dash {
     /// `(on, off)` in px, or `None` for solid.
     pub(super) fn pattern(self) -> Option<(i32, i32)> {
         match self {
-            Dash::Solid => None,
+            Dash::Solid | Dash::Bar => None,
             Dash::Dashed => Some((14, 8)),
             Dash::Dotted => Some((4, 6)),
         }
@@ -144,6 +147,10 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Marked points, drawn over the curves (non-finite ones are skipped).
     pub markers: Vec<Marker>,
+    /// For a bar chart: the names of the x positions 1, 2, ..., n, written under the bars in
+    /// place of numbers (each panel its own, e.g. the parameters of a Pareto chart, largest
+    /// first); empty for a numeric x axis.
+    pub categories: Vec<String>,
 }
 
 /// A figure: panels in a grid sharing the x axis, a title above and a legend below.
@@ -179,8 +186,13 @@ pub struct Rendered {
 }
 
 impl Figure {
-    /// The x range shared by all panels.
+    /// The x range shared by all panels: half a position beyond the first and the last
+    /// category of a bar chart, else the series' x values.
     pub(super) fn x_range(&self) -> (f64, f64) {
+        let categories = self.panels.iter().map(|p| p.categories.len()).max();
+        if let Some(n) = categories.filter(|&n| n > 0) {
+            return (0.5, n as f64 + 0.5);
+        }
         let xs = self
             .panels
             .iter()

@@ -95,6 +95,7 @@ pub fn motion_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure> {
                 note: None,
                 series,
                 markers: Vec::new(),
+                categories: Vec::new(),
             }
         })
         .collect();

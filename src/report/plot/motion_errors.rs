@@ -162,6 +162,7 @@ pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figur
                 note,
                 series,
                 markers,
+                categories: Vec::new(),
             }
         })
         .collect();

@@ -2,7 +2,7 @@
 //! and axis labels, the mesh and the axes (a second y axis on the right when some series use it),
 //! the curves with their gaps, the markers over them, and the note in the top left corner.
 
-use super::figure::{Marker, MarkerShape, Panel, Series};
+use super::figure::{Dash, Marker, MarkerShape, Panel, Series};
 use super::style::{
     CAPTION_SIZE, DESC_SIZE, DrawOut, DrawResult, LABEL_SIZE, LINE_WIDTH, NOTE_SIZE, Px, font, rgb,
 };
@@ -121,6 +121,7 @@ pub(super) fn draw_panel<DB: DrawingBackend>(
     for s in &panel.series {
         draw_series(&mut chart, s, px.k)?;
     }
+    draw_categories(cell, &chart, panel, axes.y.lo, px.k)?;
     for m in &panel.markers {
         draw_marker(cell, &chart, m, px.k)?;
     }
@@ -172,11 +173,22 @@ fn layout<DB: DrawingBackend>(
     } else {
         0
     };
-    // As many x labels as fit with room between them.
+    // As many x labels as fit with room between them; none for a bar chart, whose names are
+    // written under the bars, upright (the room they take is the longest name).
     let x_text = widest(cell, &axes.x, &[axes.x.lo, axes.x.hi], k)?;
     let plot_w = cell.dim_in_pixel().0 as i32 - left_area - right_area - 40 * k;
-    let x_labels = (plot_w / (x_text + 14 * k).max(1)).clamp(3, 10) as usize;
-    let x_area = if has_x_label { 66 * k } else { 36 * k };
+    let (x_labels, names) = if panel.categories.is_empty() {
+        ((plot_w / (x_text + 14 * k).max(1)).clamp(3, 10) as usize, 0)
+    } else {
+        let style = font(LABEL_SIZE, k);
+        let longest = panel
+            .categories
+            .iter()
+            .map(|c| cell.estimate_text_size(c, &style).map(|s| s.0 as i32))
+            .try_fold(0, |m, w| w.map(|w| m.max(w)))?;
+        (0, longest + 16 * k)
+    };
+    let x_area = names + if has_x_label { 66 * k } else { 36 * k };
     let caption_h = if panel.title.is_empty() {
         0
     } else {
@@ -265,9 +277,42 @@ fn draw_axes<DB: DrawingBackend>(
     Ok(())
 }
 
-/// One series, run by run between its gaps, against its side's axis.
+/// The names of a bar chart's positions under its x axis, each turned to read upwards and ending
+/// just under its bar.
+fn draw_categories<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    chart: &Chart<DB>,
+    panel: &Panel,
+    y_lo: f64,
+    k: i32,
+) -> DrawResult<DB> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let style = font(LABEL_SIZE, k)
+        .transform(FontTransform::Rotate270)
+        .pos(Pos::new(HPos::Right, VPos::Center));
+    let (ox, oy) = cell.get_base_pixel();
+    for (i, name) in panel.categories.iter().enumerate() {
+        let (x, y) = chart.backend_coord(&(i as f64 + 1.0, y_lo));
+        cell.draw_text(name, &style, (x - ox, y - oy + 8 * k))?;
+    }
+    Ok(())
+}
+
+/// One series, run by run between its gaps, against its side's axis; a [`Dash::Bar`] series is
+/// a filled shape per run.
 fn draw_series<DB: DrawingBackend>(chart: &mut Chart<DB>, s: &Series, k: i32) -> DrawResult<DB> {
     let style = rgb(s.color).stroke_width(LINE_WIDTH * k as u32);
+    if s.dash == Dash::Bar {
+        for run in runs(&s.points) {
+            let bar = std::iter::once(Polygon::new(run, rgb(s.color).filled()));
+            if s.right_axis {
+                chart.draw_secondary_series(bar)?;
+            } else {
+                chart.draw_series(bar)?;
+            }
+        }
+        return Ok(());
+    }
     for run in runs(&s.points) {
         // A lone point between gaps is a dot; a run is a line.
         let dot = || std::iter::once(Circle::new(run[0], 3 * k, style.filled()));

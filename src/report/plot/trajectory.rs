@@ -42,9 +42,8 @@ type Points = Vec<(f64, Option<f64>)>;
 
 /// A number with up to 6 decimals and no trailing zeros.
 fn short(v: f64) -> String {
-    let s = format!("{v:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.into() }
+    use crate::report::number::{fixed, trimmed};
+    trimmed(&fixed(v, 6))
 }
 
 /// The joint kinds present in the chain, revolute first: `(rotational, the joints of that kind)`.
@@ -182,6 +181,7 @@ pub fn joints_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Figure {
             note: None,
             series,
             markers: Vec::new(),
+            categories: Vec::new(),
         }],
     }
 }
@@ -303,6 +303,7 @@ impl TolerancePanel<'_> {
             note: (!note.is_empty()).then(|| note.join("\n")),
             series: lines.series,
             markers: Vec::new(),
+            categories: Vec::new(),
         }
     }
 

@@ -5,29 +5,15 @@ use super::{Ctx, sum_unit};
 use crate::analysis::TrajectoryAnalysis;
 use crate::tolerance::{Conditioning, NEAR_SINGULAR_CONDITION};
 
-/// A singular value or a condition number: 6 decimals, or 4 significant digits in exponent form
-/// when below 1e-3 or from 1e4 on.
-fn magnitude_text(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else if (1e-3..1e4).contains(&v.abs()) {
-        format!("{v:.6}")
-    } else {
-        format!("{v:.3e}")
-    }
-}
-
-/// A condition number: 2 decimals, or exponent form from 1e4 on.
-fn condition_text(k: f64) -> String {
-    if k < 1e4 {
-        format!("{k:.2}")
-    } else {
-        format!("{k:.3e}")
-    }
-}
+use crate::report::number::{condition as condition_text, fixed, magnitude as magnitude_text};
 
 fn direction_text(d: &[f64; 3]) -> String {
-    format!("({:.6}, {:.6}, {:.6})", d[0], d[1], d[2])
+    format!(
+        "({}, {}, {})",
+        fixed(d[0], 6),
+        fixed(d[1], 6),
+        fixed(d[2], 6)
+    )
 }
 
 /// `Jacobian condition number 5.82 (singular values 1.723835, 1.517915, 0.296266 m/rad)`, or

@@ -120,7 +120,7 @@ pub(crate) fn point_notes(c: &super::Ctx, p: &crate::analysis::PointAnalysis) ->
 /// `the target is 5.0e-7 m from the closest point the chain reaches; it cannot move along (...)`.
 pub(crate) fn shortfall_text(s: &crate::analysis::Shortfall) -> String {
     // No "-0.000000" for a component below the printed digits.
-    let d = |v: f64| format!("{:.6}", if v.abs() < 5e-7 { 0.0 } else { v });
+    let d = |v: f64| crate::report::number::fixed_no_minus_zero(v, 6);
     format!(
         "The target is {:.1e} m from the closest point the chain reaches; it cannot move along \
          ({}, {}, {}) (base frame, to first order). The allowed errors are those of the point \

@@ -14,6 +14,7 @@ mod family;
 mod motion;
 mod rows;
 
+use super::number::fixed;
 use crate::analysis::Analysis;
 use crate::tolerance::{Allowed, JointTolerance, Row};
 use crate::units::{AngleUnit, DisplayUnits, LengthUnit};
@@ -51,14 +52,15 @@ pub fn angle_decimals(u: &DisplayUnits) -> usize {
 /// A joint value in display units with its decimals (tolerances get one more digit).
 pub(crate) fn joint_text(u: &DisplayUnits, rotational: bool, v: f64, extra: usize) -> String {
     if rotational {
-        format!("{:.*}", angle_decimals(u) + extra, u.angle(v))
+        fixed(u.angle(v), angle_decimals(u) + extra)
     } else {
-        format!("{:.*}", length_decimals(u) + extra, u.length(v))
+        fixed(u.length(v), length_decimals(u) + extra)
     }
 }
 
+/// A length in the display unit with its decimals.
 pub(crate) fn length_text(u: &DisplayUnits, v: f64) -> String {
-    format!("{:.*}", length_decimals(u), u.length(v))
+    fixed(u.length(v), length_decimals(u))
 }
 
 /// Display context: the joints' names and kinds, and the display units.
@@ -128,7 +130,7 @@ impl Ctx {
     /// A value of a limited row in display units: a length (m or mm) or an angle (deg or rad).
     pub(crate) fn row_value(&self, row: Row, v: f64) -> String {
         if row.is_angular() {
-            format!("{:.*}", angle_decimals(&self.u), self.u.angle(v))
+            fixed(self.u.angle(v), angle_decimals(&self.u))
         } else {
             self.len(v)
         }
@@ -155,7 +157,7 @@ impl Ctx {
 
 /// An excess over a limit in SI units with the row's unit: `2.9e-6 m`, `1.2e-7 rad`.
 pub(crate) fn excess_text(row: Row, v: f64) -> String {
-    format!("{v:.1e} {}", row.unit())
+    format!("{} {}", super::number::sci(v, 1), row.unit())
 }
 
 /// "x, y, z" or "x, rz": the names of the limited rows.

@@ -49,11 +49,7 @@ fn rule_text(c: &Ctx, timing: &TimingSummary) -> String {
 
 /// A number without trailing zeros (`2`, `0.25`).
 fn short(s: String) -> String {
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
+    crate::report::number::trimmed(&s)
 }
 
 /// `AB: 2.000000 s, quintic profile (duration 2 s); speed up to 0.468750 m/s at t = 1.000000 s,

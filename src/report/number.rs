@@ -1,11 +1,98 @@
-//! Fixed-point text of numbers, fast: [`push_fixed`] appends `v` with `d` digits after the point,
-//! byte for byte what `format!("{v:.d$}")` writes, in a fraction of its time (the CSV of a long
-//! trajectory or a map is mostly such numbers).
+//! The text of every number the reports print: the terminal, the CSV files and the HTML page
+//! call these and nothing else (a figure's tick labels too), so that one kind of number reads the
+//! same everywhere.
 //!
-//! The value `v = m 2^e` (`m` the 53-bit significand) is scaled exactly in integers,
-//! `m 10^d 2^e`, and rounded to the nearest integer, ties to even, as the standard library's
-//! exact formatting rounds the exact binary value. Values it cannot scale within 64 bits
-//! (`|v| 10^d >= 2^64`), more than 18 digits, infinities and NaN go to the standard library.
+//! - [`fixed`]: `d` digits after the point, [`push_fixed`] the same appended fast (the CSV of a
+//!   long trajectory or a map is mostly such numbers);
+//! - [`sci`]: exponent form, `1.2346e-5`;
+//! - [`fixed_or_sci`]: fixed inside a range of magnitudes, exponent form outside it;
+//! - [`magnitude`], [`condition`]: a singular value and a condition number;
+//! - [`significant`]: a number of significant digits;
+//! - [`fixed_no_minus_zero`], [`trimmed`]: without `-0.000` and without trailing zeros;
+//! - [`percent`]: a fraction in percent;
+//!
+//! The map's CSV is not display text but the map's data: it is written in Rust's shortest
+//! round-trip form by [`crate::batch::map`], so that shards merge to the same bytes.
+//!
+//! [`push_fixed`] appends `v` with `d` digits after the point, byte for byte what
+//! `format!("{v:.d$}")` writes, in a fraction of its time. The value `v = m 2^e` (`m` the 53-bit
+//! significand) is scaled exactly in integers, `m 10^d 2^e`, and rounded to the nearest integer,
+//! ties to even, as the standard library's exact formatting rounds the exact binary value. Values
+//! it cannot scale within 64 bits (`|v| 10^d >= 2^64`), more than 18 digits, infinities and NaN go
+//! to the standard library.
+
+/// `v` with `d` digits after the point: `fixed(0.25, 3) == "0.250"`.
+pub(crate) fn fixed(v: f64, d: usize) -> String {
+    format!("{v:.d$}")
+}
+
+/// `v` in exponent form with `d` digits after the point of the significand:
+/// `sci(1.23456e-5, 4) == "1.2346e-5"`.
+pub(crate) fn sci(v: f64, d: usize) -> String {
+    format!("{v:.d$e}")
+}
+
+/// [`fixed`] with `d` digits when `lo <= |v| < hi` or `v` is zero, else [`sci`] with `e` digits.
+pub(crate) fn fixed_or_sci(v: f64, d: usize, e: usize, lo: f64, hi: f64) -> String {
+    if v == 0.0 || (lo..hi).contains(&v.abs()) {
+        fixed(v, d)
+    } else {
+        sci(v, e)
+    }
+}
+
+/// A singular value: `0`, 6 decimals from 1e-3 up to 1e4, else 4 significant digits in exponent
+/// form.
+pub(crate) fn magnitude(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else {
+        fixed_or_sci(v, 6, 3, 1e-3, 1e4)
+    }
+}
+
+/// A condition number: 2 decimals below 1e4, exponent form from 1e4 on (and for NaN).
+pub(crate) fn condition(k: f64) -> String {
+    if k < 1e4 { fixed(k, 2) } else { sci(k, 3) }
+}
+
+/// `v` with `digits` significant digits: fixed from `1e-4` up to `1e6` (`0` for zero), else
+/// exponent form.
+pub(crate) fn significant(v: f64, digits: usize) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if (1e-4..1e6).contains(&a) {
+        let decimals = (digits as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
+        fixed(v, decimals)
+    } else {
+        sci(v, digits.saturating_sub(1))
+    }
+}
+
+/// [`fixed`] without a minus sign on a value that prints as zero: `0.000000`, not `-0.000000`.
+pub(crate) fn fixed_no_minus_zero(v: f64, d: usize) -> String {
+    let s = fixed(v, d);
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+/// A number's text without trailing zeros after the point (nor the point itself): `2`, `0.25`;
+/// `-0` becomes `0`.
+pub(crate) fn trimmed(s: &str) -> String {
+    if !s.contains('.') {
+        return s.to_string();
+    }
+    let t = s.trim_end_matches('0').trim_end_matches('.');
+    if t == "-0" { "0".into() } else { t.into() }
+}
+
+/// The fraction `x` in percent with `d` decimals (without the `%`): `percent(0.4291, 1) == "42.9"`.
+pub(crate) fn percent(x: f64, d: usize) -> String {
+    fixed(100.0 * x, d)
+}
 
 /// `10^d` for `d` in `0..=18`.
 const POW10: [u64; 19] = {
@@ -198,6 +285,32 @@ mod tests {
                 check(v, d);
             }
         }
+    }
+
+    #[test]
+    fn the_named_forms() {
+        assert_eq!(fixed(0.25, 3), "0.250");
+        assert_eq!(sci(1.23456e-5, 4), "1.2346e-5");
+        assert_eq!(fixed_or_sci(0.0, 4, 4, 1e-3, 1e5), "0.0000");
+        assert_eq!(fixed_or_sci(2.5e-4, 4, 4, 1e-3, 1e5), "2.5000e-4");
+        assert_eq!(fixed_or_sci(76.73541, 4, 4, 1e-3, 1e5), "76.7354");
+        assert_eq!(magnitude(0.0), "0");
+        assert_eq!(magnitude(1.7258581), "1.725858");
+        assert_eq!(magnitude(2e-9), "2.000e-9");
+        assert_eq!(condition(5.8612), "5.86");
+        assert_eq!(condition(12346.0), "1.235e4");
+        assert_eq!(condition(f64::NAN), "NaN");
+        assert_eq!(significant(0.123456789, 6), "0.123457");
+        assert_eq!(significant(1234.56789, 6), "1234.57");
+        assert_eq!(significant(-2.5e-7, 6), "-2.50000e-7");
+        assert_eq!(significant(0.0, 6), "0");
+        assert_eq!(fixed_no_minus_zero(-1e-9, 6), "0.000000");
+        assert_eq!(fixed_no_minus_zero(-0.5, 1), "-0.5");
+        assert_eq!(trimmed("2.000000"), "2");
+        assert_eq!(trimmed("0.250000"), "0.25");
+        assert_eq!(trimmed("-0.000"), "0");
+        assert_eq!(trimmed("120"), "120");
+        assert_eq!(percent(0.4291, 1), "42.9");
     }
 
     proptest! {
