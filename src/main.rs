@@ -135,9 +135,9 @@ enum Command {
         #[arg(long)]
         deg: bool,
     },
-    /// Run a YAML config end to end (default: the bundled R-R-R example of the paper): a text
-    /// summary on stdout, and into --out the JSON summary, CSV tables, figures (PNG and SVG) and a
-    /// self-contained report.html.
+    /// Run a YAML config end to end (default: the bundled R-R-R example of the paper): a short
+    /// text summary on stdout (--verbose: every table), and into --out the JSON summary, CSV
+    /// tables, figures (PNG and SVG) and a self-contained report.html.
     Analyze {
         /// The config file; without it, the bundled configs/rrr.yaml.
         config: Option<PathBuf>,
@@ -148,6 +148,11 @@ enum Command {
         /// Print the JSON summary on stdout instead of the text summary.
         #[arg(long)]
         json: bool,
+        /// Print every table (each IK branch, the per-axis tolerances, the corner checks: the
+        /// paper's Tables 1-3; the samples of each trajectory, the turning values) and every
+        /// file written, instead of the short summary.
+        #[arg(long, short, conflicts_with = "json")]
+        verbose: bool,
         /// Certify the tolerances (whole-box worst case) even if the config does not ask for it.
         #[arg(long)]
         certify: bool,
@@ -320,9 +325,16 @@ fn run(cli: Cli) -> Result<()> {
             config,
             out,
             json,
+            verbose,
             certify,
             quiet,
-        } => analyze_cmd(config, &out, json, certify, quiet),
+        } => analyze_cmd(
+            config,
+            &out,
+            AnalyzeOutput::of(json, verbose),
+            certify,
+            quiet,
+        ),
         Command::Map { chain, map } => cli::map::map_cmd(&chain, &map),
         Command::Merge {
             parts,

@@ -68,10 +68,32 @@ pub(crate) fn init_cmd(
     Ok(())
 }
 
+/// What `analyze` prints on stdout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum AnalyzeOutput {
+    /// The short summary (a screenful) and the output folder.
+    Brief,
+    /// Every table and every file written.
+    Verbose,
+    /// `summary.json`.
+    Json,
+}
+
+impl AnalyzeOutput {
+    /// From the flags `--json` and `--verbose` (clap keeps them apart).
+    pub(crate) fn of(json: bool, verbose: bool) -> Self {
+        match (json, verbose) {
+            (true, _) => Self::Json,
+            (false, true) => Self::Verbose,
+            (false, false) => Self::Brief,
+        }
+    }
+}
+
 pub(crate) fn analyze_cmd(
     config: Option<PathBuf>,
     out: &std::path::Path,
-    json: bool,
+    output: AnalyzeOutput,
     certify: bool,
     quiet: bool,
 ) -> Result<()> {
@@ -102,18 +124,30 @@ pub(crate) fn analyze_cmd(
         eprintln!("chainacc: warning: {w}");
     }
     drop(spinner);
-    if json {
-        let j = files
-            .iter()
-            .find(|(n, _)| n == "summary.json")
-            .map(|(_, b)| b.clone())
-            .unwrap_or_default();
-        outln!("{}", String::from_utf8_lossy(&j));
-    } else {
-        out!("{}", report::summary(&analysis, &name));
-        outln!("\nwrote:");
-        for w in written {
-            outln!("  {}", w.display());
+    match output {
+        AnalyzeOutput::Json => {
+            let j = files
+                .iter()
+                .find(|(n, _)| n == "summary.json")
+                .map(|(_, b)| b.clone())
+                .unwrap_or_default();
+            outln!("{}", String::from_utf8_lossy(&j));
+        }
+        AnalyzeOutput::Verbose => {
+            out!("{}", report::summary(&analysis, &name));
+            outln!("\nwrote:");
+            for w in written {
+                outln!("  {}", w.display());
+            }
+        }
+        AnalyzeOutput::Brief => {
+            out!("{}", report::brief_summary(&analysis, &name));
+            outln!(
+                "\nwrote {} files into {}: report.html (every table and figure), summary.json, \
+                 CSV, PNG and SVG; --verbose prints every table here",
+                written.len(),
+                out.display()
+            );
         }
     }
     Ok(())

@@ -36,6 +36,7 @@
 //!   [`torques`]: the `dynamics:` part of `analyze`.
 //! - [`map`]: the files of a map (`map.csv`, `map.json`, `map.html`, the heat map).
 
+mod brief;
 pub mod commands;
 pub mod dynamics;
 pub mod errors;
@@ -71,6 +72,7 @@ pub fn with_schema_version(mut v: serde_json::Value) -> serde_json::Value {
     v
 }
 
+pub use brief::brief_summary;
 pub use files::{corners_csv, output_files, summary_json};
 pub use staging::{Staged, Written, write_analysis, write_atomically, write_atomically_with};
 pub use summary::summary;

@@ -160,7 +160,13 @@ fn without_errors_every_nonzero_inertial_parameter_and_the_reports_show_them() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = config(dir.path(), "", &allowed_line());
     let out = dir.path().join("out");
-    let text = run_ok(chainacc().arg("analyze").arg(&cfg).arg("--out").arg(&out));
+    let text = run_ok(
+        chainacc()
+            .args(["analyze", "--verbose"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&out),
+    );
     let v: Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     let a = &point(&v)["allowed_inertial_errors"];

@@ -99,11 +99,12 @@ fn check_corner_table(stdout: &str, axis: &str, values: [&str; 8], outside: &[&s
 #[test]
 fn analyze_bundled_config_from_an_empty_folder() {
     let dir = tempfile::tempdir().unwrap();
-    let stdout = run_ok(
-        chainacc()
-            .current_dir(dir.path())
-            .args(["analyze", "--out", "out"]),
-    );
+    let stdout =
+        run_ok(
+            chainacc()
+                .current_dir(dir.path())
+                .args(["analyze", "--verbose", "--out", "out"]),
+        );
 
     // The four IK branches at P0 (deg).
     for v in [
@@ -212,6 +213,110 @@ fn analyze_bundled_config_from_an_empty_folder() {
         assert_eq!(l.split(',').count(), header.len(), "ragged row: {l}");
         assert!(!l.contains("inf") && !l.contains("NaN"), "{l}");
     }
+}
+
+/// The line of `text` that starts (after its indentation) with `start`.
+fn line_starting<'a>(text: &'a str, start: &str) -> &'a str {
+    text.lines()
+        .find(|l| l.trim_start().starts_with(start))
+        .unwrap_or_else(|| panic!("no line starting with '{start}' in:\n{text}"))
+}
+
+/// The numbers of a line of text, in order (words that parse as numbers).
+fn numbers(line: &str) -> Vec<f64> {
+    line.split([' ', ',', '(', ')'])
+        .filter_map(|w| w.parse().ok())
+        .collect()
+}
+
+#[test]
+fn analyze_prints_a_screenful_by_default_and_every_table_with_verbose() {
+    let dir = tempfile::tempdir().unwrap();
+    let brief = run_ok(
+        chainacc()
+            .current_dir(dir.path())
+            .args(["analyze", "--out", "out"]),
+    );
+    let lines = brief.lines().count();
+    assert!(lines <= 60, "{lines} lines:\n{brief}");
+    // The analysed branch: branch 3 of the four at P0 (the paper's solution, deg).
+    let branch = line_starting(&brief, "analysed branch 3 of 4: ");
+    let q = numbers(branch);
+    for (got, want) in q[1..4].iter().zip([15.123148, 36.939668, -78.679049]) {
+        assert!((got - want).abs() <= 5e-7, "{branch}");
+    }
+    // Each method's allowed errors for all axes at once (first order), the corners outside the
+    // limits with them, and the values certified over the whole box.
+    let equal = numbers(line_starting(&brief, "equal errors (eq. 16)  first order"));
+    // The paper's Table 1: 0.2593679 deg for every joint; one of the 24 corner coordinates out.
+    assert_eq!(&equal[1..4], &[0.2593679; 3], "{brief}");
+    assert!(
+        line_starting(&brief, "equal errors (eq. 16)  first order")
+            .contains("1 of 24 (by up to 7.1e-6 m)"),
+        "{brief}"
+    );
+    let effects = line_starting(&brief, "equal effects  first order");
+    assert_eq!(
+        &numbers(effects)[..3],
+        &[0.0954930, 0.1577588, 0.3343564],
+        "{brief}"
+    );
+    assert!(effects.ends_with("0 of 24"), "{effects}");
+    let certified: Vec<Vec<f64>> = brief
+        .lines()
+        .filter(|l| l.trim_start().starts_with("whole box") || l.trim_start().starts_with("proven"))
+        .map(numbers)
+        .collect();
+    // Equal errors whole box and proven, equal effects whole box and proven, the optimal
+    // allocation's whole box: each below or at its first-order value for equal errors.
+    assert_eq!(certified.len(), 5, "{brief}");
+    assert!(
+        certified[0].iter().all(|&v| v > 0.25 && v < 0.2593679),
+        "{brief}"
+    );
+    assert!(
+        certified[1]
+            .iter()
+            .all(|&v| v > 0.25 && v < certified[0][0]),
+        "{brief}"
+    );
+    // Every trajectory in a few lines: the smallest allowed errors along it.
+    for t in ["AB", "CD", "DE"] {
+        assert!(
+            brief.contains(&format!("== Trajectory {t} (line, 51 samples")),
+            "{brief}"
+        );
+    }
+    let ab = &brief[brief.find("== Trajectory AB").unwrap()..];
+    let smallest = numbers(line_starting(ab, "equal errors (eq. 16), first order"));
+    // The smallest of the AB table of the full output, at s = 0.
+    // (the first number is the 16 of "eq. 16").
+    assert_eq!(
+        &smallest[1..5],
+        &[0.2511321, 0.2511321, 0.2511321, 0.0],
+        "{ab}"
+    );
+    assert!(brief.contains("files into out: report.html"), "{brief}");
+    assert!(!brief.contains("Corner check"), "{brief}");
+    // --verbose prints the paper's Tables 1-3 (the corner checks) and every file written.
+    let verbose =
+        run_ok(
+            chainacc()
+                .current_dir(dir.path())
+                .args(["analyze", "--verbose", "--out", "out"]),
+        );
+    for axis in ["x", "y", "z"] {
+        assert!(
+            verbose.contains(&format!("Corner check of {axis} ")),
+            "{verbose}"
+        );
+    }
+    assert!(verbose.lines().count() > 300, "{verbose}");
+    assert!(verbose.contains("\nwrote:\n"), "{verbose}");
+    assert!(
+        verbose.lines().any(|l| l.ends_with("report.html")),
+        "{verbose}"
+    );
 }
 
 #[test]

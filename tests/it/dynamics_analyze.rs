@@ -133,7 +133,13 @@ fn analyze_reports_torques_their_bands_and_turning_values() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    let text = run_ok(chainacc().arg("analyze").arg(&cfg).arg("--out").arg(&out));
+    let text = run_ok(
+        chainacc()
+            .args(["analyze", "--verbose"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&out),
+    );
     assert!(text.contains("== Dynamics"), "{text}");
     assert!(
         text.contains("point P0: held still") && text.contains("joint2.dtau_worst"),

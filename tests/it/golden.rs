@@ -100,7 +100,7 @@ fn bundled_analysis_text_json_and_csv() {
     let dir = tempfile::tempdir().unwrap();
     let out = chainacc()
         .current_dir(dir.path())
-        .arg("analyze")
+        .args(["analyze", "--verbose"])
         .output()
         .unwrap();
     assert!(out.status.success());
@@ -134,7 +134,7 @@ fn example_config(name: &str) {
     let out = output_ok(
         chainacc()
             .current_dir(root())
-            .arg("analyze")
+            .args(["analyze", "--verbose"])
             .arg(format!("configs/{name}.yaml"))
             .arg("--out")
             .arg(&o),

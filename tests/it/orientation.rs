@@ -234,7 +234,7 @@ fn config_with_orientation_rows_analyses_end_to_end() {
     std::fs::write(&cfg, yaml).unwrap();
     let out = run_ok(
         chainacc()
-            .arg("analyze")
+            .args(["analyze", "--verbose"])
             .arg(&cfg)
             .arg("--out")
             .arg(dir.path().join("out")),

@@ -210,7 +210,7 @@ fn item7_targets_only_approached() {
         std::fs::write(&cfg, &yaml).unwrap();
         let out = run_ok(
             chainacc()
-                .arg("analyze")
+                .args(["analyze", "--verbose"])
                 .arg(&cfg)
                 .arg("--out")
                 .arg(dir.path().join("o")),
@@ -297,7 +297,13 @@ fn item9_long_chains_stay_readable() {
     let cfg = dir.path().join("snake.yaml");
     std::fs::write(&cfg, yaml).unwrap();
     let o = dir.path().join("o");
-    let text = run_ok(chainacc().arg("analyze").arg(&cfg).arg("--out").arg(&o));
+    let text = run_ok(
+        chainacc()
+            .args(["analyze", "--verbose"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&o),
+    );
     assert!(text.lines().count() < 300, "{} lines", text.lines().count());
     assert!(text.contains("only the 16 corners farthest from nominal of the 1024 are listed (10 joints); P0_corners.csv holds every corner"), "{text}");
     assert!(text.contains("of 1024 corners outside"), "{text}");

@@ -387,7 +387,11 @@ fn item12_certified_above_first_order_is_explained() {
     // Equal errors binds: no note.
     assert!(!tolerance_p0(&["--seed", "15,37,-79", "--deg", "--certify"]).contains("not binding"));
     let dir = tempfile::tempdir().unwrap();
-    let out = run_ok(chainacc().current_dir(dir.path()).arg("analyze"));
+    let out = run_ok(
+        chainacc()
+            .current_dir(dir.path())
+            .args(["analyze", "--verbose"]),
+    );
     assert!(
         out.contains("(whole-box values above the first-order ones, equal effects"),
         "{out}"

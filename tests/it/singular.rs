@@ -666,7 +666,11 @@ fn cli_analyze_a_path_through_the_stretched_arm() {
     let cfg = dir.path().join("bend.yaml");
     std::fs::write(&cfg, yaml).unwrap();
     let out = dir.path().join("out");
-    let (ok, text, err) = run(chainacc().arg("analyze").arg(&cfg).arg("--out").arg(&out));
+    let (ok, text, err) = run(chainacc()
+        .args(["analyze", "--verbose"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out));
     assert!(ok, "{err}");
     assert!(
         text.contains(

@@ -80,7 +80,10 @@ fn init_and_analyze(dir: &Path, name: &str, init_args: &[&str]) -> String {
             .args(["analyze", &format!("{name}.yaml"), "--out"])
             .arg(format!("out-{name}")),
     );
-    assert!(summary.contains("wrote:"), "{name}: {summary}");
+    assert!(
+        summary.contains(&format!("files into out-{name}: report.html")),
+        "{name}: {summary}"
+    );
     assert!(dir.join(format!("out-{name}/summary.json")).is_file());
     config
 }
