@@ -9,7 +9,8 @@
 //! computed here but the choice of what to show (the extremes of values the analysis holds).
 
 use super::tables::{
-    Ctx, certified_scaled_note, ctx, path_conditioning_line, table, timing_line, tolerance_extremes,
+    Ctx, certified_scaled_note, ctx, path_conditioning_line, point_notes, table, timing_line,
+    tolerance_extremes,
 };
 use crate::analysis::{Analysis, MethodResult, PointAnalysis, TrajectoryAnalysis};
 use crate::tolerance::JointTolerance;
@@ -184,6 +185,9 @@ fn point_brief(c: &Ctx, a: &Analysis, p: &PointAnalysis, out: &mut String) {
             " (outside the joint limits)"
         },
     );
+    for note in point_notes(c, p) {
+        let _ = writeln!(out, "  {note}");
+    }
     if let Some(m) = p.results.first()
         && m.tolerances.conditioning.near_singular
     {

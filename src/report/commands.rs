@@ -9,7 +9,6 @@ use super::tables::{
 use crate::kinematics::ik::{IkSolution, Target};
 use crate::model::Chain;
 use crate::model::screw::Pose;
-use crate::tolerance::certify::Certified;
 use crate::units::DisplayUnits;
 use serde_json::{Value, json};
 use std::fmt::Write as _;
@@ -58,8 +57,11 @@ pub fn chain_text(chain: &Chain, u: &DisplayUnits) -> String {
         .zip(chain.screws())
         .enumerate()
     {
-        let lim =
-            |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{:.4}", u.joint(j.kind, v)));
+        let lim = |v: Option<f64>| {
+            v.map_or("none".to_string(), |v| {
+                crate::report::number::fixed(u.joint(j.kind, v), 4)
+            })
+        };
         rows.push(vec![
             (i + 1).to_string(),
             j.name.clone(),
@@ -237,7 +239,7 @@ pub fn solutions_json(chain: &Chain, sols: &[IkSolution]) -> Value {
 }
 
 use super::tolerance::NONE_IN_LIMITS;
-pub use super::tolerance::{Configurations, tolerance_json, tolerance_text};
+pub use super::tolerance::{Configurations, certified_json, tolerance_json, tolerance_text};
 
 /// The family dimension of IK solutions (0 for isolated branches, or fewer than 2 solutions).
 fn solutions_family(chain: &Chain, target: &Target, sols: &[IkSolution]) -> usize {
@@ -318,22 +320,4 @@ pub fn ik_json(chain: &Chain, target: &Target, sols: &[IkSolution], all: bool) -
         v["family_dimension"] = json!(solutions_family(chain, target, sols));
     }
     v
-}
-
-/// Certified joint tolerances in JSON: per axis and for all axes, the first-order, whole-box and
-/// proven joint errors (rad or m; null = unconstrained).
-pub fn certified_json(cert: &Certified) -> Value {
-    let joints = |s: f64| -> Vec<Option<f64>> {
-        cert.shape
-            .iter()
-            .map(|w| s.is_finite().then_some(s * w))
-            .collect()
-    };
-    let entry = |s: &crate::tolerance::certify::Scales| json!({"first_order": joints(s.first_order), "whole_box": joints(s.sampled), "proven": joints(s.proven)});
-    let mut v = serde_json::Map::new();
-    for (r, s) in cert.rows.iter().zip(&cert.axes) {
-        v.insert(r.name().to_string(), entry(s));
-    }
-    v.insert("all".into(), entry(&cert.all));
-    Value::Object(v)
 }

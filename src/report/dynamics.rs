@@ -39,7 +39,7 @@ fn matrix_text(chain: &Chain, m: &DMatrix<f64>) -> String {
     ];
     for (i, j) in chain.joints().iter().enumerate() {
         let mut r = vec![j.name.clone()];
-        r.extend(m.row(i).iter().map(|v| format!("{v:.6}")));
+        r.extend(m.row(i).iter().map(|&v| crate::report::number::fixed(v, 6)));
         rows.push(r);
     }
     table(&rows, 2)
@@ -83,9 +83,9 @@ pub fn dynamics_text(
         .to_vec(),
     ];
     for (i, j) in chain.joints().iter().enumerate() {
-        let v = |x: f64| format!("{:.6}", u.joint(j.kind, x));
+        let v = |x: f64| crate::report::number::fixed(u.joint(j.kind, x), 6);
         let unit = u.joint_label(j.kind);
-        let f = |x: f64| format!("{x:.6}");
+        let f = |x: f64| crate::report::number::fixed(x, 6);
         rows.push(vec![
             j.name.clone(),
             v(t.q[i]),
@@ -116,7 +116,11 @@ pub fn torque_errors_text(chain: &Chain, e: &TorqueErrors) -> String {
     let mut out = format!("\nparameter errors ({}):\n", e.parameters.len());
     let mut rows = vec![["parameter", "error", "unit"].map(String::from).to_vec()];
     for ((p, v), unit) in e.parameters.iter().zip(&e.values).zip(&e.units) {
-        rows.push(vec![p.clone(), format!("{v:.6e}"), unit.to_string()]);
+        rows.push(vec![
+            p.clone(),
+            crate::report::number::sci(*v, 6),
+            unit.to_string(),
+        ]);
     }
     out += &table(&rows, 2);
     out += "torque errors:\n";
@@ -126,7 +130,7 @@ pub fn torque_errors_text(chain: &Chain, e: &TorqueErrors) -> String {
             .to_vec(),
     ];
     for (i, j) in chain.joints().iter().enumerate() {
-        let f = |x: f64| format!("{x:.6e}");
+        let f = |x: f64| crate::report::number::sci(x, 6);
         rows.push(vec![
             j.name.clone(),
             f(e.linear[i]),
@@ -304,14 +308,18 @@ pub fn allowed_inertial_text(a: &AllowedInertialErrors) -> String {
     for (k, p) in a.parameters.iter().enumerate() {
         let v = a.combined[k]
             .value()
-            .map_or("unconstrained".to_string(), |v| format!("{v:.6e}"));
+            .map_or("unconstrained".to_string(), |v| {
+                crate::report::number::sci(v, 6)
+            });
         rows.push(vec![p.clone(), v, a.units[k].to_string()]);
     }
     out + &table(&rows, 2)
 }
 
 fn allowed_value(v: Option<f64>) -> String {
-    v.map_or("unconstrained".to_string(), |v| format!("{v:.6e}"))
+    v.map_or("unconstrained".to_string(), |v| {
+        crate::report::number::sci(v, 6)
+    })
 }
 
 /// The allowed inertial errors of both methods as text: one row per parameter with its nominal
@@ -363,7 +371,7 @@ pub(crate) fn allowed_inertial_rows(r: &AllowedInertialReport) -> Vec<Vec<String
     head.push("unit".into());
     let mut rows = vec![head];
     for (k, p) in first.parameters.iter().enumerate() {
-        let mut row = vec![p.clone(), format!("{:.6e}", r.nominal[k])];
+        let mut row = vec![p.clone(), crate::report::number::sci(r.nominal[k], 6)];
         for a in &r.methods {
             row.push(allowed_value(a.combined[k].value()));
             row.push(

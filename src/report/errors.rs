@@ -27,15 +27,15 @@ pub struct ErrorUnits {
 impl ErrorUnits {
     /// A length (m) in mm.
     pub fn len(&self, m: f64) -> String {
-        format!("{:.4}", m * 1e3)
+        crate::report::number::fixed(m * 1e3, 4)
     }
 
     /// An angle (rad) in mrad or deg.
     pub fn ang(&self, r: f64) -> String {
         if self.deg {
-            format!("{:.6}", r.to_degrees())
+            crate::report::number::fixed(r.to_degrees(), 6)
         } else {
-            format!("{:.4}", r * 1e3)
+            crate::report::number::fixed(r * 1e3, 4)
         }
     }
 
@@ -139,7 +139,7 @@ pub(crate) fn transfer_rows(d: &Direct) -> Vec<Vec<String>> {
     rows[0].extend(["d_x", "d_y", "d_z", "delta_x", "delta_y", "delta_z"].map(String::from));
     for (j, name) in d.parameters.iter().enumerate() {
         let mut r = vec![name.clone(), d.units[j].to_string()];
-        r.extend((0..6).map(|i| format!("{:.6}", d.transfer[(i, j)])));
+        r.extend((0..6).map(|i| crate::report::number::fixed(d.transfer[(i, j)], 6)));
         rows.push(r);
     }
     rows
@@ -299,7 +299,7 @@ pub(crate) fn inverse_text(u: ErrorUnits, g: &GeometricResult) -> String {
             m.rank,
             m.errors.len(),
             m.condition_number
-                .map_or("undefined".into(), |k| format!("{k:.3}"))
+                .map_or("undefined".into(), |k| crate::report::number::fixed(k, 3))
         );
         let mut rows = vec![vec!["parameter".to_string(), "unit".into(), "error".into()]];
         for (j, name) in g.direct.parameters.iter().enumerate() {
@@ -374,7 +374,7 @@ pub fn identify_text(chain: &Chain, model: &str, seed: u64, id: &Identification)
         id.rank,
         id.rank,
         id.condition_number
-            .map_or("undefined".into(), |k| format!("{k:.4}"))
+            .map_or("undefined".into(), |k| crate::report::number::fixed(k, 4))
     );
     if id.combinations.is_empty() {
         out.push_str("every parameter can be identified.\n");

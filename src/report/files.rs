@@ -67,7 +67,7 @@ pub fn corners_csv(a: &Analysis, p: &PointAnalysis) -> Result<Vec<u8>> {
                     c.row_value(t.axis, t.upper),
                     corner.inside.to_string(),
                 ]);
-                r.push(format!("{:.3e}", corner.excess));
+                r.push(crate::report::number::sci(corner.excess, 3));
                 if mixed {
                     r.push(c.row_unit(t.axis).to_string());
                     r.push(t.axis.unit().to_string());

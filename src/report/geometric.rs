@@ -455,20 +455,24 @@ pub(crate) fn point_html(c: &Ctx, p: &PointAnalysis, out: &mut String) {
          case and sigmas are magnitudes, a value counts as 3 sigma), the parameters' shares of its \
          variance, and the allowed parameter errors for the allowed errors.</p>"
     );
-    super::html::rows_table(out, &parameter_rows(u, d), |_| None);
-    super::html::rows_table(out, &pose_rows(u, d), |_| None);
-    super::html::rows_table(out, &share_rows(&d.contributions.position, 10), |_| None);
+    super::html::markup::rows_table(out, &parameter_rows(u, d), |_| None);
+    super::html::markup::rows_table(out, &pose_rows(u, d), |_| None);
+    super::html::markup::rows_table(out, &share_rows(&d.contributions.position, 10), |_| None);
     if let Some(f) = contributions_figure(p)
         && let Ok(r) = f.render()
     {
-        super::html::inline_svg(&r, out);
+        super::html::markup::inline_svg(&r, out);
     }
     if !g.allowed_errors.is_empty() {
         let _ = writeln!(out, "<h3>{}</h3>", super::errors::ALLOWED_TITLE);
-        super::html::rows_table(out, &super::errors::allowed_rows(u, g), |_| None);
+        super::html::markup::rows_table(out, &super::errors::allowed_rows(u, g), |_| None);
     }
     for n in super::errors::inverse_notes(g) {
-        let _ = writeln!(out, "<p class=\"note\">{}</p>", super::html::escape(&n));
+        let _ = writeln!(
+            out,
+            "<p class=\"note\">{}</p>",
+            super::html::markup::escape(&n)
+        );
     }
 }
 
@@ -480,11 +484,11 @@ pub(crate) fn trajectory_html(a: &Analysis, c: &Ctx, t: &TrajectoryAnalysis, out
     let _ = writeln!(
         out,
         "<h3>Geometric errors along the path</h3>\n<p>{}.</p>",
-        super::html::escape(&line)
+        super::html::markup::escape(&line)
     );
     if let Some(f) = trajectory_figure(a, t)
         && let Ok(r) = f.render()
     {
-        super::html::inline_svg(&r, out);
+        super::html::markup::inline_svg(&r, out);
     }
 }

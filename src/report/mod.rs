@@ -8,34 +8,32 @@
 //! and says so.
 //!
 //! # How it is organised: by topic, on shared format machinery
-//! A **topic** file holds everything about one kind of result, in every format it appears in
-//! (terminal text, CSV, JSON, the rows the HTML page shows, its figure). The **format** files
-//! beneath them know nothing of robots: they turn numbers and rows into text, markup and pixels.
-//! Imports run one way: topic files use format files, never the reverse, and no topic file
-//! imports another topic file except the shared row builders of [`tables`].
-//!
-//! Format machinery:
-//! - `number`: the text of every number (fixed, exponent, significant digits, percent, the fast
-//!   CSV writer); nothing else in `report/` formats a number itself.
-//! - [`tables`]: the display context of a chain (units, decimals), aligned text tables, and the
-//!   rows of the tolerance, branch, corner and trajectory tables shared by text and HTML.
-//! - `trajectory_csv`: the CSV cells and rows, in memory or streamed.
-//! - [`plot`]: figures (panels, series, heat maps; PNG and SVG).
-//! - [`html`]: the HTML markup and the pages (the analysis report, the map page).
-//! - `files`, `staging`: the list of output files and writing them all or none
-//!   (`write_analysis`).
-//!
-//! Topics:
-//! - `summary`: the full terminal summary of `analyze` (`--verbose`: the paper's Tables 1-3 with
-//!   every corner); `brief`: its default, a screenful.
-//! - [`commands`] (`info`, `fk`, `ik`), `tolerance` (`tolerance`).
-//! - [`errors`]: `errors`, `identify` and `info --dh`; [`geometric`]: the `geometric_errors:`
-//!   part of `analyze`.
-//! - [`motion_errors`], `turning`: the motion errors and turning values along a trajectory.
-//! - [`dynamics`]: `chainacc dynamics`, the base parameters, the allowed inertial errors;
-//!   [`torques`]: the `dynamics:` part of `analyze`.
-//! - [`map`]: the files of a map (`map.csv`, `map.json`, `map.html`, the heat map).
+//! Three layers; imports run down, or one way within a layer (no two files import each other):
+//! - the **outputs** of `analyze` put the topics together: `summary` (the full terminal text,
+//!   `--verbose`: the paper's Tables 1-3 with every corner), `brief` (its default, a
+//!   screenful), the HTML page ([`html`]), `files` (the list of output files) and `staging`
+//!   ([`write_analysis`]: computing while streaming, then writing all or none);
+//! - a **topic** file holds everything about one kind of result, in every format it appears in
+//!   (terminal text, CSV, JSON, its part of the HTML page, its figure):
+//!   - [`commands`] (`info`, `fk`, `ik`) and `tolerance` (`tolerance`);
+//!   - [`errors`] (`errors`, `identify`, `info --dh`) and [`geometric`] (the
+//!     `geometric_errors:` part of `analyze`, on the tables of `errors`);
+//!   - [`motion_errors`] and `turning`: motion errors and turning values along a trajectory;
+//!   - [`dynamics`] (`chainacc dynamics`, the base parameters, the allowed inertial errors) and
+//!     [`torques`] (the `dynamics:` part of `analyze`);
+//!   - [`map`]: writing the files of a map;
+//! - the **format** files turn numbers, rows and the data of figures into text, markup and
+//!   pixels, and import no topic or output file:
+//!   - `number`: the text of every number (fixed, exponent, significant digits, percent, the
+//!     fast CSV writer); nothing else in `report/` formats a number itself;
+//!   - [`tables`]: the display context of a chain (units, decimals), aligned text tables, and
+//!     the rows of the tolerance, branch, corner and trajectory tables shared by text and HTML;
+//!   - `trajectory_csv`: CSV cells and rows, in memory or streamed;
+//!   - [`plot`]: figures (panels, series, bars, heat maps; PNG and SVG);
+//!   - `html::markup`: escaping, tables and inlined figures of the HTML pages;
+//!   - `atomic`: writing files all or none ([`Staged`], [`write_atomically`]).
 
+mod atomic;
 mod brief;
 pub mod commands;
 pub mod dynamics;
@@ -72,9 +70,10 @@ pub fn with_schema_version(mut v: serde_json::Value) -> serde_json::Value {
     v
 }
 
+pub use atomic::{Staged, write_atomically, write_atomically_with};
 pub use brief::brief_summary;
 pub use files::{corners_csv, output_files, summary_json};
-pub use staging::{Staged, Written, write_analysis, write_atomically, write_atomically_with};
+pub use staging::{Written, write_analysis};
 pub use summary::summary;
 pub use tables::{angle_decimals, length_decimals, table};
 pub use trajectory_csv::trajectory_csv;

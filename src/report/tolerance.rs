@@ -3,7 +3,6 @@
 //! branch that allows the largest box, the family a redundant arm's solutions form, and the
 //! distance to a target the chain only approaches. Re-exported by [`super::commands`].
 
-use super::commands::certified_json;
 use super::tables::{
     Ctx, FAMILY_ROWS, certified_text, conditioning_line, conditioning_line_of, family_note,
     labelled_branch_rows, shortfall_text, singular_warning, spread, table,
@@ -13,6 +12,7 @@ use crate::analysis::{MethodResult, shortfall};
 use crate::kinematics::fk;
 use crate::kinematics::ik::{IkSolution, Target};
 use crate::model::Chain;
+use crate::tolerance::certify::Certified;
 use crate::tolerance::verify::CornerTable;
 use crate::tolerance::{Allowed, Method};
 use crate::units::DisplayUnits;
@@ -249,7 +249,7 @@ fn configuration_text(
     h.push("corners outside".into());
     let mut rows = vec![h];
     for (ax, ct) in r.tolerances.axes.iter().zip(&r.corners) {
-        let mut row = vec![ax.axis.to_string(), format!("{:.7}", ax.sum)];
+        let mut row = vec![ax.axis.to_string(), crate::report::number::fixed(ax.sum, 7)];
         row.extend(ax.joints.iter().enumerate().map(|(j, t)| c.tol(j, *t)));
         row.push(count(std::slice::from_ref(ct)));
         rows.push(row);
@@ -339,4 +339,22 @@ pub fn tolerance_json(
         }
     }
     v
+}
+
+/// Certified joint tolerances in JSON: per axis and for all axes, the first-order, whole-box and
+/// proven joint errors (rad or m; null = unconstrained).
+pub fn certified_json(cert: &Certified) -> Value {
+    let joints = |s: f64| -> Vec<Option<f64>> {
+        cert.shape
+            .iter()
+            .map(|w| s.is_finite().then_some(s * w))
+            .collect()
+    };
+    let entry = |s: &crate::tolerance::certify::Scales| json!({"first_order": joints(s.first_order), "whole_box": joints(s.sampled), "proven": joints(s.proven)});
+    let mut v = serde_json::Map::new();
+    for (r, s) in cert.rows.iter().zip(&cert.axes) {
+        v.insert(r.name().to_string(), entry(s));
+    }
+    v.insert("all".into(), entry(&cert.all));
+    Value::Object(v)
 }

@@ -56,16 +56,16 @@ fn turning_rows(turning: &[Turning]) -> Vec<Vec<String>> {
         .to_vec(),
     ];
     for x in turning {
-        let t = |e: Option<f64>| e.map_or("-".into(), |t| format!("{t:.3}"));
+        let t = |e: Option<f64>| e.map_or("-".into(), |t| crate::report::number::fixed(t, 3));
         rows.push(vec![
             x.name.clone(),
             num(x.max.value),
             x.max.sample.to_string(),
-            format!("{:.3}", x.max.u),
+            crate::report::number::fixed(x.max.u, 3),
             t(x.max.t),
             num(x.min.value),
             x.min.sample.to_string(),
-            format!("{:.3}", x.min.u),
+            crate::report::number::fixed(x.min.u, 3),
             t(x.min.t),
             x.unit.to_string(),
         ]);
@@ -366,9 +366,9 @@ pub(crate) fn html(a: &Analysis, out: &mut String) {
         let _ = writeln!(
             out,
             "<h3>Point {}: held still</h3>",
-            super::html::escape(&p.name)
+            super::html::markup::escape(&p.name)
         );
-        super::html::rows_table(
+        super::html::markup::rows_table(
             out,
             &state_rows(&names, &d.torque_units, &p.torques),
             |_| None,
@@ -377,19 +377,23 @@ pub(crate) fn html(a: &Analysis, out: &mut String) {
             let _ = writeln!(
                 out,
                 "<p>{}</p>",
-                super::html::escape(allowed_inertial_heading(r).trim())
+                super::html::markup::escape(allowed_inertial_heading(r).trim())
             );
-            super::html::rows_table(out, &super::dynamics::allowed_inertial_rows(r), |_| None);
+            super::html::markup::rows_table(
+                out,
+                &super::dynamics::allowed_inertial_rows(r),
+                |_| None,
+            );
             let _ = writeln!(
                 out,
                 "<p class=\"note\">{}{}</p>",
-                super::html::escape(super::dynamics::ALLOWED_INERTIAL_NOTE),
+                super::html::markup::escape(super::dynamics::ALLOWED_INERTIAL_NOTE),
                 if r.left_out.is_empty() {
                     String::new()
                 } else {
                     format!(
                         "; left out (nominal value 0): {}",
-                        super::html::escape(&r.left_out.join(", "))
+                        super::html::markup::escape(&r.left_out.join(", "))
                     )
                 }
             );
@@ -399,11 +403,11 @@ pub(crate) fn html(a: &Analysis, out: &mut String) {
         let _ = writeln!(
             out,
             "<h3>Trajectory {}: turning values of the torques and their errors</h3>",
-            super::html::escape(&t.name)
+            super::html::markup::escape(&t.name)
         );
-        super::html::rows_table(out, &turning_rows(&t.turning), |_| None);
+        super::html::markup::rows_table(out, &turning_rows(&t.turning), |_| None);
         if let Ok(r) = trajectory_figure(d, &names, t).render() {
-            super::html::inline_svg(&r, out);
+            super::html::markup::inline_svg(&r, out);
         }
     }
 }
@@ -447,7 +451,7 @@ mod tests {
             for (k, s) in t.states.iter().enumerate() {
                 let mut r = vec![
                     t.samples[k].to_string(),
-                    format!("{:.6}", t.u[k]),
+                    crate::report::number::fixed(t.u[k], 6),
                     format!("{}", t.t[k]),
                 ];
                 for i in 0..names.len() {

@@ -290,9 +290,9 @@ pub(crate) struct CsvSink {
     /// The writer thread: the file written and flushed, or the first write error.
     writer: Option<std::thread::JoinHandle<std::io::Result<std::fs::File>>>,
     path: std::path::PathBuf,
-    /// Where the finished file goes ([`super::staging::Staged`] left with it until `finish`).
-    staged: Option<super::staging::Staged>,
-    done: std::sync::Arc<std::sync::Mutex<Vec<super::staging::Staged>>>,
+    /// Where the finished file goes ([`super::atomic::Staged`] left with it until `finish`).
+    staged: Option<super::atomic::Staged>,
+    done: std::sync::Arc<std::sync::Mutex<Vec<super::atomic::Staged>>>,
 }
 
 impl CsvSink {
@@ -300,8 +300,8 @@ impl CsvSink {
     /// written (and is removed if the stream stops before).
     pub(crate) fn new(
         layout: Box<dyn Rows>,
-        staged: super::staging::Staged,
-        done: std::sync::Arc<std::sync::Mutex<Vec<super::staging::Staged>>>,
+        staged: super::atomic::Staged,
+        done: std::sync::Arc<std::sync::Mutex<Vec<super::atomic::Staged>>>,
     ) -> Result<Self> {
         let path = staged.tmp().to_path_buf();
         let io = |source| Error::Io {

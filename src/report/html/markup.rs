@@ -1,7 +1,8 @@
-//! The markup of the HTML report: [`escape`] for text and attribute values, table cells (text
-//! left-aligned, numbers right-aligned, an optional class) and tables with a header row and a
-//! class per row.
+//! The markup of the HTML pages: [`escape`] for text and attribute values, table cells (text
+//! left-aligned, numbers right-aligned, an optional class), tables with a header row and a class
+//! per row, and inlined figures. The topic files of `report/` write their HTML with these.
 
+use crate::report::plot::Rendered;
 use std::fmt::Write as _;
 
 /// Escapes text for HTML element content and attribute values: `& < > " '`.
@@ -111,6 +112,14 @@ pub(super) fn flag(s: impl Into<String>) -> Cell {
     }
 }
 
+/// The SVG of a figure for inlining, labelled for screen readers.
+pub(crate) fn inline_svg(r: &Rendered, out: &mut String) {
+    let label = format!("<svg role=\"img\" aria-label=\"{}\" ", escape(&r.title));
+    let svg = r.svg.trim().replacen("<svg ", &label, 1);
+    // The title is drawn in the figure and given to screen readers; no caption repeats it.
+    let _ = writeln!(out, "<figure>\n{svg}\n</figure>");
+}
+
 /// Rows of strings (first row = header, first column = text) as a table; `class_of(i)` is the
 /// class of body row `i`.
 pub(crate) fn rows_table(
@@ -131,7 +140,7 @@ pub(crate) fn rows_table(
 
 #[cfg(test)]
 mod tests {
-    use super::escape;
+    use crate::report::html::markup::escape;
 
     #[test]
     fn escapes_the_five_characters() {

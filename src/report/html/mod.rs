@@ -15,7 +15,7 @@
 //! - here: the page itself, the chain, and the every-branch tables both sections share.
 
 mod map;
-mod markup;
+pub(crate) mod markup;
 mod point;
 mod trajectory;
 
@@ -28,8 +28,8 @@ use std::fmt::Write as _;
 
 pub use map::map_html;
 pub use markup::escape;
+pub(crate) use markup::inline_svg;
 pub(crate) use markup::rows_table;
-pub(crate) use trajectory::inline_svg;
 
 const STYLE: &str = "
 body { font-family: 'DejaVu Sans', Verdana, system-ui, sans-serif; margin: 0 auto; max-width: 1080px;

@@ -4,22 +4,14 @@
 //! branch's allowed errors.
 
 use super::branch_section;
-use super::markup::{Cell, escape, num, table, txt};
+use super::markup::{Cell, escape, inline_svg, num, table, txt};
 use crate::analysis::{Analysis, TrajectoryAnalysis};
-use crate::report::plot::{Rendered, TrajectoryFigures};
+use crate::report::plot::TrajectoryFigures;
 use crate::report::tables::{
     Ctx, path_conditioning_line, sample_picks, sample_rows, timing_line, tolerance_extremes,
 };
 use crate::tolerance::JointTolerance;
 use std::fmt::Write as _;
-
-/// The SVG of a figure for inlining, labelled for screen readers.
-pub(crate) fn inline_svg(r: &Rendered, out: &mut String) {
-    let label = format!("<svg role=\"img\" aria-label=\"{}\" ", escape(&r.title));
-    let svg = r.svg.trim().replacen("<svg ", &label, 1);
-    // The title is drawn in the figure and given to screen readers; no caption repeats it.
-    let _ = writeln!(out, "<figure>\n{svg}\n</figure>");
-}
 
 pub(super) fn trajectory_section(
     a: &Analysis,

@@ -16,6 +16,9 @@ const PALETTE: [[u8; 3]; 7] = [
     [120, 120, 120], // grey
 ];
 
+/// Width of every figure (px), for up to two methods side by side.
+pub const WIDTH: u32 = 1000;
+
 /// The colour of a line that stands for several joints at once.
 pub const SHARED_COLOR: [u8; 3] = [0, 0, 0];
 

@@ -36,13 +36,13 @@ mod style;
 mod trajectory;
 
 pub use figure::{
-    Dash, Figure, Marker, MarkerShape, Panel, Rendered, SHARED_COLOR, Series, joint_color,
+    Dash, Figure, Marker, MarkerShape, Panel, Rendered, SHARED_COLOR, Series, WIDTH, joint_color,
     turning_markers,
 };
 pub use heatmap::{HeatAxis, HeatMap, MAX_BINS};
 pub use motion::{MOTION_HEIGHT, motion_figure};
 pub use motion_errors::motion_error_figure;
 pub use trajectory::{
-    JOINTS_HEIGHT, TOLERANCES_HEIGHT, TOLERANCES_METHODS_HEIGHT, TrajectoryFigures, WIDTH,
-    all_figures, joints_figure, tolerances_figure, trajectory_figures,
+    JOINTS_HEIGHT, TOLERANCES_HEIGHT, TOLERANCES_METHODS_HEIGHT, TrajectoryFigures, all_figures,
+    joints_figure, tolerances_figure, trajectory_figures,
 };

@@ -6,8 +6,8 @@
 //! Error bands of the velocity and acceleration (the seed's eq. 57) belong in these panels, as
 //! further series around the nominal ones; the turning values as marked points.
 
+use super::figure::WIDTH;
 use super::figure::{Figure, Panel, SHARED_COLOR, Series, joint_color};
-use super::trajectory::WIDTH;
 use crate::analysis::{Analysis, SampleMotion, TrajectoryAnalysis};
 use crate::kinematics::motion::ToolMotion;
 

@@ -7,9 +7,9 @@
 //! triangle, minimum: downward), from the trajectory's turning values (the `_turning.csv` and the
 //! JSON); the panel's note gives the maximum of the largest band and where it occurs.
 
+use super::figure::WIDTH;
 use super::figure::{Figure, Panel, Series, joint_color, turning_markers};
 use super::motion::MOTION_HEIGHT;
-use super::trajectory::WIDTH;
 use crate::analysis::motion_errors::Part;
 use crate::analysis::trajectory_errors::SampleMotionErrors;
 use crate::analysis::{Analysis, TrajectoryAnalysis};

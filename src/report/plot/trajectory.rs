@@ -6,14 +6,12 @@
 //! When revolute and prismatic joints mix, the prismatic joints are drawn dashed against a second
 //! y axis on the right, labelled with its unit, and their legend entries say so.
 
-use super::figure::{Dash, Figure, Panel, Rendered, SHARED_COLOR, Series, joint_color};
+use super::figure::{Dash, Figure, Panel, Rendered, SHARED_COLOR, Series, WIDTH, joint_color};
 use crate::analysis::{Analysis, Sample, TrajectoryAnalysis};
 use crate::error::Result;
 use crate::tolerance::{JointTolerance, Method};
 use rayon::prelude::*;
 
-/// Width of every figure (px), for up to two methods.
-pub const WIDTH: u32 = 1000;
 /// Height of the joint-values figure (px).
 pub const JOINTS_HEIGHT: u32 = 650;
 /// Height of the allowed-errors figure of one method (px): a 2 x 2 grid of panels x, y, z and all

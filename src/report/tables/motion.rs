@@ -26,7 +26,9 @@ fn rule_text(c: &Ctx, timing: &TimingSummary) -> String {
     let limits =
         |parts: [Option<String>; 2]| parts.into_iter().flatten().collect::<Vec<_>>().join(", ");
     match &timing.spec.rule {
-        TimingRule::Duration(t) => format!("duration {} s", short(format!("{t:.6}"))),
+        TimingRule::Duration(t) => {
+            format!("duration {} s", short(crate::report::number::fixed(*t, 6)))
+        }
         TimingRule::ToolLimits {
             speed,
             acceleration,

@@ -56,7 +56,7 @@ pub(crate) fn labelled_branch_rows(c: &Ctx, sols: &[(String, &IkSolution)]) -> V
             "NO".into()
         });
         r.push(s.iterations.to_string());
-        r.push(format!("{:.1e}", s.residual));
+        r.push(crate::report::number::sci(s.residual, 1));
         rows.push(r);
     }
     rows
@@ -79,7 +79,7 @@ pub(crate) fn allocation_rows(
             Some(v) => c.tol(j, JointTolerance::Limited(*v)),
             None => "unconstrained".into(),
         }));
-        r.push(format!("{:.4}", e.volume_ratio));
+        r.push(crate::report::number::fixed(e.volume_ratio, 4));
         rows.push(r);
     }
     if let Some(cert) = optimal_certified {
@@ -92,7 +92,7 @@ pub(crate) fn allocation_rows(
                 .map(|(j, w)| c.tol(j, JointTolerance::Limited(w * s))),
         );
         let ratio = cmp.optimal.volume_ratio * s.powi(cert.shape.len() as i32);
-        r.push(format!("{ratio:.4}"));
+        r.push(crate::report::number::fixed(ratio, 4));
         rows.push(r);
     }
     rows
@@ -116,9 +116,9 @@ pub(crate) fn yield_rows(c: &Ctx, yields: &[crate::analysis::YieldEntry]) -> Vec
         let r = &y.report;
         let euclid = r.percentiles.iter().find(|p| p.measure == "euclidean");
         let mut row = vec![y.label.clone()];
-        row.extend(r.within.iter().map(|w| format!("{w:.6}")));
+        row.extend(r.within.iter().map(|&w| crate::report::number::fixed(w, 6)));
         row.extend([
-            format!("{:.6}", r.within_all),
+            crate::report::number::fixed(r.within_all, 6),
             euclid.map_or(String::new(), |p| c.len(p.p99)),
             euclid.map_or(String::new(), |p| c.len(p.max)),
         ]);
@@ -239,7 +239,7 @@ pub(crate) fn tolerance_rows(c: &Ctx, t: &Tolerances, with_sum: bool) -> Vec<Vec
             r.push(if mixed {
                 format!("{:.7} {}", ax.sum, sum_unit(c, ax.axis.is_angular()))
             } else {
-                format!("{:.7}", ax.sum)
+                crate::report::number::fixed(ax.sum, 7)
             });
         }
         r.extend(ax.joints.iter().enumerate().map(|(j, &v)| c.tol(j, v)));
