@@ -16,6 +16,13 @@ use std::fmt::Write as _;
 /// The height of a trajectory's pose-error figure (px; the width is [`WIDTH`]).
 pub const POSE_ERROR_HEIGHT: u32 = 2 * super::plot::JOINTS_HEIGHT + 250;
 
+/// The colour of the worst-case magnitudes of the pose-error figure (and of their turning
+/// values); the other magnitudes are [`MAGNITUDE_GREY`].
+const MAGNITUDE_COLOR: [u8; 3] = [0, 0, 0];
+
+/// The colour of the 3-sigma and exact magnitudes of the pose-error figure.
+const MAGNITUDE_GREY: [u8; 3] = [110, 110, 110];
+
 /// The height of a point's Pareto figure (px).
 pub const CONTRIBUTIONS_HEIGHT: u32 = super::plot::JOINTS_HEIGHT + 350;
 
@@ -171,11 +178,12 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
         ("mrad", 1e3)
     };
     type Pick = fn(&crate::analysis::geometric::GeometricSample, usize) -> f64;
-    let curves: [(&str, Dash, usize, Pick); 3] = [
+    // The magnitudes in black and grey: the colours of the lower panels are the axes x, y, z.
+    let curves: [(&str, Dash, [u8; 3], Pick); 3] = [
         (
             "worst case of the bounds (first order)",
             Dash::Solid,
-            0,
+            MAGNITUDE_COLOR,
             |g, k| {
                 if k == 0 {
                     g.worst_case.position_norm
@@ -187,16 +195,21 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
         (
             "3 sigma of all (a bound counts as 3 sigma)",
             Dash::Dashed,
-            1,
+            MAGNITUDE_GREY,
             |g, k| g.three_sigma_norms[k],
         ),
-        ("exact, the given values", Dash::Dotted, 2, |g, k| {
-            if k == 0 {
-                g.exact.position().norm()
-            } else {
-                g.exact.orientation().norm()
-            }
-        }),
+        (
+            "exact, the given values",
+            Dash::Dotted,
+            MAGNITUDE_GREY,
+            |g, k| {
+                if k == 0 {
+                    g.exact.position().norm()
+                } else {
+                    g.exact.orientation().norm()
+                }
+            },
+        ),
     ];
     let panel = |k: usize| Panel {
         title: if k == 0 {
@@ -222,7 +235,7 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
                 let f = if k == 0 { 1e3 } else { af };
                 turning_markers(
                     r,
-                    joint_color(0),
+                    MAGNITUDE_COLOR,
                     |i| a.display.length(t.sample(i).map_or(f64::NAN, |s| s.s)),
                     |v| v * f,
                 )
@@ -232,7 +245,7 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
             .iter()
             .map(|(name, dash, color, pick)| Series {
                 name: (*name).into(),
-                color: joint_color(*color),
+                color: *color,
                 dash: *dash,
                 right_axis: false,
                 points: t

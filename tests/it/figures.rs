@@ -556,3 +556,75 @@ fn report_renders_in_chromium_when_installed() {
     let colours: HashSet<&[u8]> = buf[..info.buffer_size()].chunks_exact(px).collect();
     assert!(colours.len() > 20, "the screenshot is nearly blank");
 }
+
+/// The Pareto figure of P0 names its parameters under its bars, largest share first (the order of
+/// summary.json's contributions, each panel its own), draws each share as a filled bar, and has
+/// no numbered x axis (it read "1.0, 2.0, ..." with the names only in a colour legend).
+#[test]
+fn pareto_figure_names_every_bar_on_its_axis() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = analyze(dir.path());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let c = &v["analysis"]["points"][0]["geometric"]["direct"]["contributions"];
+    let svg = std::fs::read_to_string(out.join("P0_contributions.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    // The upright names under the bars, in drawing order (the y-axis labels are upright too).
+    let names: Vec<(f64, String)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter(|n| {
+            n.attribute("transform")
+                .is_some_and(|t| t.starts_with("rotate(270"))
+        })
+        .map(|n| {
+            let x: f64 = n.attribute("x").unwrap().parse().unwrap();
+            (x, n.text().unwrap_or("").trim().to_string())
+        })
+        .filter(|(_, t)| !t.starts_with("share of the variance"))
+        .collect();
+    let mut at = 0;
+    for key in ["position", "orientation"] {
+        let expected: Vec<&str> = c[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|s| s["share"].as_f64().unwrap() > 0.0)
+            .take(10)
+            .map(|s| s["parameter"].as_str().unwrap())
+            .collect();
+        assert!(expected.len() >= 4, "{key}: {expected:?}");
+        let drawn = &names[at..at + expected.len()];
+        let texts: Vec<&str> = drawn.iter().map(|(_, t)| t.as_str()).collect();
+        assert_eq!(texts, expected, "{key}");
+        // Evenly spaced from left to right, one per bar.
+        let steps: Vec<f64> = drawn.windows(2).map(|w| w[1].0 - w[0].0).collect();
+        assert!(
+            steps
+                .iter()
+                .all(|&d| d > 20.0 && (d - steps[0]).abs() <= 1.0),
+            "{steps:?}"
+        );
+        at += expected.len();
+    }
+    assert_eq!(at, names.len(), "{names:?}");
+    // One filled bar per name, all of one colour.
+    let bars: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polygon"))
+        .filter_map(|n| n.attribute("fill").map(String::from))
+        .collect();
+    assert_eq!(bars.len(), names.len(), "{bars:?}");
+    assert!(bars.iter().all(|b| b == &bars[0]), "{bars:?}");
+    // No numbered x axis.
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    assert!(
+        !texts.contains(&"1.0") && !texts.contains(&"2.0"),
+        "{texts:?}"
+    );
+}

@@ -149,9 +149,9 @@ pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figur
             }
             let note = t.turning.iter().find(|r| r.name == qty.band).and_then(|r| {
                 Some(format!(
-                    "max {:.2e} at {:.2} s",
-                    show(r.max.value),
-                    r.max.t?
+                    "worst-case magnitude up to {} {unit} at t = {} s",
+                    crate::report::number::sci(show(r.max.value), 2),
+                    crate::report::number::fixed(r.max.t?, 2)
                 ))
             });
             Panel {
