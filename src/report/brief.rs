@@ -8,6 +8,7 @@
 //! Numbers are those of the full summary, in the same display units and decimals; nothing is
 //! computed here but the choice of what to show (the extremes of values the analysis holds).
 
+use super::number::{fixed, sci};
 use super::tables::{
     Ctx, certified_scaled_note, ctx, path_conditioning_line, point_notes, table, timing_line,
     tolerance_extremes,
@@ -29,7 +30,7 @@ use std::fmt::Write as _;
 /// let cfg = LoadedConfig::parse(yaml.into(), Source::File("configs/x.yaml".into())).unwrap();
 /// let text = chainacc::report::brief_summary(&cfg.analyze().unwrap(), &cfg.name());
 /// assert!(text.starts_with("chainacc analyze configs/x.yaml\nrobot 'rrr' (R-R-R)"));
-/// assert!(text.contains("analysed branch 3 of 4"));
+/// assert!(text.contains("analysed branch ") && text.contains(" of 4: joint1 "));
 /// assert!(text.contains("corners outside"));
 /// ```
 pub fn brief_summary(a: &Analysis, config_name: &str) -> String {
@@ -90,8 +91,8 @@ fn method_rows(c: &Ctx, m: &MethodResult, rows: &mut Vec<Vec<String>>, notes: &m
         if certified_scaled_note(cert).is_some() {
             notes.push(format!(
                 "{title}: the first-order errors are not binding together; the certified ones \
-                 scale them up by up to {:.3} and still hold over the whole box",
-                cert.all.first_order
+                 scale them up by up to {} and still hold over the whole box",
+                fixed(cert.all.first_order, 3)
             ));
         }
     }
@@ -112,7 +113,7 @@ fn optimal_rows(
         Some(v) => c.tol(j, JointTolerance::Limited(*v)),
         None => "unconstrained".into(),
     }));
-    r.push(format!("box {:.4} x equal errors'", o.volume_ratio));
+    r.push(format!("box {} x equal errors'", fixed(o.volume_ratio, 4)));
     rows.push(r);
     if let Some(cert) = certified {
         let s = cert.all.sampled;
@@ -139,7 +140,7 @@ fn corners_outside(tables: &[CornerTable]) -> String {
     };
     let parts: Vec<String> = [(largest(false), "m"), (largest(true), "rad")]
         .into_iter()
-        .filter_map(|(v, u)| v.map(|v| format!("{v:.1e} {u}")))
+        .filter_map(|(v, u)| v.map(|v| format!("{} {u}", sci(v, 1))))
         .collect();
     format!("{outside} of {total} (by up to {})", parts.join(", "))
 }
@@ -266,7 +267,7 @@ fn torque_text(
     let tau: Vec<String> = names
         .iter()
         .enumerate()
-        .map(|(i, n)| format!("{n} {:.4}{}", s.tau[i], unit(i)))
+        .map(|(i, n)| format!("{n} {}{}", fixed(s.tau[i], 4), unit(i)))
         .collect();
     let mut text = tau.join(", ");
     if let Some(e) = &s.errors
@@ -279,8 +280,10 @@ fn torque_text(
     {
         let _ = write!(
             text,
-            "; worst-case error up to {w:.4} {} ({})",
-            units[i], names[i]
+            "; worst-case error up to {} {} ({})",
+            fixed(w, 4),
+            units[i],
+            names[i]
         );
     }
     text
@@ -374,11 +377,16 @@ fn trajectory_brief(c: &Ctx, a: &Analysis, t: &TrajectoryAnalysis, out: &mut Str
                 .max_by(|a, b| a.1.total_cmp(&b.1))
         };
         if let Some((i, v, unit)) = largest("tau") {
-            let mut line = format!("  torques: |tau| up to {v:.4} {unit} ({})", c.names[i]);
+            let mut line = format!(
+                "  torques: |tau| up to {} {unit} ({})",
+                fixed(v, 4),
+                c.names[i]
+            );
             if let Some((i, v, unit)) = largest("dtau_worst") {
                 let _ = write!(
                     line,
-                    ", worst-case error up to {v:.4} {unit} ({})",
+                    ", worst-case error up to {} {unit} ({})",
+                    fixed(v, 4),
                     c.names[i]
                 );
             }
