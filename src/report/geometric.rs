@@ -16,6 +16,13 @@ use std::fmt::Write as _;
 /// The height of a trajectory's pose-error figure (px; the width is [`WIDTH`]).
 pub const POSE_ERROR_HEIGHT: u32 = 2 * super::plot::JOINTS_HEIGHT + 250;
 
+/// The colour of the worst-case magnitudes of the pose-error figure (and of their turning
+/// values); the other magnitudes are [`MAGNITUDE_GREY`].
+const MAGNITUDE_COLOR: [u8; 3] = [0, 0, 0];
+
+/// The colour of the 3-sigma and exact magnitudes of the pose-error figure.
+const MAGNITUDE_GREY: [u8; 3] = [110, 110, 110];
+
 /// The height of a point's Pareto figure (px).
 pub const CONTRIBUTIONS_HEIGHT: u32 = super::plot::JOINTS_HEIGHT + 350;
 
@@ -32,7 +39,7 @@ fn top_shares(shares: &[Share], k: usize) -> String {
         .iter()
         .take(k)
         .filter(|s| s.share > 0.0)
-        .map(|s| format!("{} {:.1} %", s.parameter, 100.0 * s.share))
+        .map(|s| format!("{} {} %", s.parameter, super::number::percent(s.share, 1)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -171,11 +178,12 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
         ("mrad", 1e3)
     };
     type Pick = fn(&crate::analysis::geometric::GeometricSample, usize) -> f64;
-    let curves: [(&str, Dash, usize, Pick); 3] = [
+    // The magnitudes in black and grey: the colours of the lower panels are the axes x, y, z.
+    let curves: [(&str, Dash, [u8; 3], Pick); 3] = [
         (
             "worst case of the bounds (first order)",
             Dash::Solid,
-            0,
+            MAGNITUDE_COLOR,
             |g, k| {
                 if k == 0 {
                     g.worst_case.position_norm
@@ -187,16 +195,21 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
         (
             "3 sigma of all (a bound counts as 3 sigma)",
             Dash::Dashed,
-            1,
+            MAGNITUDE_GREY,
             |g, k| g.three_sigma_norms[k],
         ),
-        ("exact, the given values", Dash::Dotted, 2, |g, k| {
-            if k == 0 {
-                g.exact.position().norm()
-            } else {
-                g.exact.orientation().norm()
-            }
-        }),
+        (
+            "exact, the given values",
+            Dash::Dotted,
+            MAGNITUDE_GREY,
+            |g, k| {
+                if k == 0 {
+                    g.exact.position().norm()
+                } else {
+                    g.exact.orientation().norm()
+                }
+            },
+        ),
     ];
     let panel = |k: usize| Panel {
         title: if k == 0 {
@@ -222,7 +235,7 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
                 let f = if k == 0 { 1e3 } else { af };
                 turning_markers(
                     r,
-                    joint_color(0),
+                    MAGNITUDE_COLOR,
                     |i| a.display.length(t.sample(i).map_or(f64::NAN, |s| s.s)),
                     |v| v * f,
                 )
@@ -232,7 +245,7 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
             .iter()
             .map(|(name, dash, color, pick)| Series {
                 name: (*name).into(),
-                color: joint_color(*color),
+                color: *color,
                 dash: *dash,
                 right_axis: false,
                 points: t
@@ -248,6 +261,7 @@ pub fn trajectory_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figure>
                     .collect(),
             })
             .collect(),
+        categories: Vec::new(),
     };
     Some(Figure {
         title: format!(
@@ -330,15 +344,19 @@ fn component_panel(a: &Analysis, t: &TrajectoryAnalysis, k: usize) -> Panel {
                     .collect(),
             })
             .collect(),
+        categories: Vec::new(),
     }
 }
 
 /// The most parameters a Pareto figure shows.
 const PARETO_BARS: usize = 10;
 
+/// The colour of the bars of a Pareto figure.
+const PARETO_BAR_COLOR: [u8; 3] = [86, 180, 233];
+
 /// The Pareto figure of a point: each parameter's share of the variance of `|d|^2` and of
-/// `|delta|^2`, as bars (outlined, largest first, at most [`PARETO_BARS`]) with the cumulative
-/// share; `None` without geometric errors.
+/// `|delta|^2`, as filled bars (largest first, at most [`PARETO_BARS`]) named under the x axis,
+/// with the cumulative share as a line; `None` without geometric errors.
 pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
     let g = p.geometric.as_ref()?;
     let c = &g.direct.contributions;
@@ -354,9 +372,9 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             .map(|(k, s)| {
                 let (x, h) = (k as f64 + 1.0, 100.0 * s.share);
                 Series {
-                    name: s.parameter.clone(),
-                    color: joint_color(s.column),
-                    dash: Dash::Solid,
+                    name: "share of the variance".into(),
+                    color: PARETO_BAR_COLOR,
+                    dash: Dash::Bar,
                     right_axis: false,
                     points: vec![
                         (x - 0.3, Some(0.0)),
@@ -369,9 +387,9 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             .collect();
         let mut sum = 0.0;
         series.push(Series {
-            name: "cumulative".into(),
+            name: "cumulative share".into(),
             color: [0, 0, 0],
-            dash: Dash::Dashed,
+            dash: Dash::Solid,
             right_axis: false,
             points: shown
                 .iter()
@@ -390,6 +408,7 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             note: None,
             series,
             markers: Vec::new(),
+            categories: shown.iter().map(|s| s.parameter.clone()).collect(),
         }
     };
     Some(Figure {
@@ -397,7 +416,7 @@ pub fn contributions_figure(p: &PointAnalysis) -> Option<Figure> {
             "{}: each parameter's share of the pose error (Pareto)",
             p.name
         ),
-        x_label: "rank of the parameter".into(),
+        x_label: "error parameter, largest share first".into(),
         width: WIDTH,
         height: CONTRIBUTIONS_HEIGHT,
         columns: 1,
@@ -449,20 +468,24 @@ pub(crate) fn point_html(c: &Ctx, p: &PointAnalysis, out: &mut String) {
          case and sigmas are magnitudes, a value counts as 3 sigma), the parameters' shares of its \
          variance, and the allowed parameter errors for the allowed errors.</p>"
     );
-    super::html::rows_table(out, &parameter_rows(u, d), |_| None);
-    super::html::rows_table(out, &pose_rows(u, d), |_| None);
-    super::html::rows_table(out, &share_rows(&d.contributions.position, 10), |_| None);
+    super::html::markup::rows_table(out, &parameter_rows(u, d), |_| None);
+    super::html::markup::rows_table(out, &pose_rows(u, d), |_| None);
+    super::html::markup::rows_table(out, &share_rows(&d.contributions.position, 10), |_| None);
     if let Some(f) = contributions_figure(p)
         && let Ok(r) = f.render()
     {
-        super::html::inline_svg(&r, out);
+        super::html::markup::inline_svg(&r, out);
     }
     if !g.allowed_errors.is_empty() {
         let _ = writeln!(out, "<h3>{}</h3>", super::errors::ALLOWED_TITLE);
-        super::html::rows_table(out, &super::errors::allowed_rows(u, g), |_| None);
+        super::html::markup::rows_table(out, &super::errors::allowed_rows(u, g), |_| None);
     }
     for n in super::errors::inverse_notes(g) {
-        let _ = writeln!(out, "<p class=\"note\">{}</p>", super::html::escape(&n));
+        let _ = writeln!(
+            out,
+            "<p class=\"note\">{}</p>",
+            super::html::markup::escape(&n)
+        );
     }
 }
 
@@ -474,11 +497,11 @@ pub(crate) fn trajectory_html(a: &Analysis, c: &Ctx, t: &TrajectoryAnalysis, out
     let _ = writeln!(
         out,
         "<h3>Geometric errors along the path</h3>\n<p>{}.</p>",
-        super::html::escape(&line)
+        super::html::markup::escape(&line)
     );
     if let Some(f) = trajectory_figure(a, t)
         && let Ok(r) = f.render()
     {
-        super::html::inline_svg(&r, out);
+        super::html::markup::inline_svg(&r, out);
     }
 }

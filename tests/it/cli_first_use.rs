@@ -205,7 +205,7 @@ fn targets_the_chain_only_approaches_are_reported_with_their_distance() {
         std::fs::write(&cfg, &yaml).unwrap();
         let out = run_ok(
             chainacc()
-                .arg("analyze")
+                .args(["analyze", "--verbose"])
                 .arg(&cfg)
                 .arg("--out")
                 .arg(dir.path().join("o")),
@@ -292,7 +292,13 @@ fn long_chains_list_the_worst_corners_and_keep_every_corner_in_the_csv() {
     let cfg = dir.path().join("snake.yaml");
     std::fs::write(&cfg, yaml).unwrap();
     let o = dir.path().join("o");
-    let text = run_ok(chainacc().arg("analyze").arg(&cfg).arg("--out").arg(&o));
+    let text = run_ok(
+        chainacc()
+            .args(["analyze", "--verbose"])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(&o),
+    );
     assert!(text.lines().count() < 300, "{} lines", text.lines().count());
     assert!(text.contains("only the 16 corners farthest from nominal of the 1024 are listed (10 joints); P0_corners.csv holds every corner"), "{text}");
     assert!(text.contains("of 1024 corners outside"), "{text}");

@@ -7,9 +7,9 @@
 //! triangle, minimum: downward), from the trajectory's turning values (the `_turning.csv` and the
 //! JSON); the panel's note gives the maximum of the largest band and where it occurs.
 
+use super::figure::WIDTH;
 use super::figure::{Figure, Panel, Series, joint_color, turning_markers};
 use super::motion::MOTION_HEIGHT;
-use super::trajectory::WIDTH;
 use crate::analysis::motion_errors::Part;
 use crate::analysis::trajectory_errors::SampleMotionErrors;
 use crate::analysis::{Analysis, TrajectoryAnalysis};
@@ -149,9 +149,9 @@ pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figur
             }
             let note = t.turning.iter().find(|r| r.name == qty.band).and_then(|r| {
                 Some(format!(
-                    "max {:.2e} at {:.2} s",
-                    show(r.max.value),
-                    r.max.t?
+                    "worst-case magnitude up to {} {unit} at t = {} s",
+                    crate::report::number::sci(show(r.max.value), 2),
+                    crate::report::number::fixed(r.max.t?, 2)
                 ))
             });
             Panel {
@@ -162,6 +162,7 @@ pub fn motion_error_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Option<Figur
                 note,
                 series,
                 markers,
+                categories: Vec::new(),
             }
         })
         .collect();

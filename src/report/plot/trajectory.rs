@@ -6,14 +6,12 @@
 //! When revolute and prismatic joints mix, the prismatic joints are drawn dashed against a second
 //! y axis on the right, labelled with its unit, and their legend entries say so.
 
-use super::figure::{Dash, Figure, Panel, Rendered, SHARED_COLOR, Series, joint_color};
+use super::figure::{Dash, Figure, Panel, Rendered, SHARED_COLOR, Series, WIDTH, joint_color};
 use crate::analysis::{Analysis, Sample, TrajectoryAnalysis};
 use crate::error::Result;
 use crate::tolerance::{JointTolerance, Method};
 use rayon::prelude::*;
 
-/// Width of every figure (px), for up to two methods.
-pub const WIDTH: u32 = 1000;
 /// Height of the joint-values figure (px).
 pub const JOINTS_HEIGHT: u32 = 650;
 /// Height of the allowed-errors figure of one method (px): a 2 x 2 grid of panels x, y, z and all
@@ -42,9 +40,8 @@ type Points = Vec<(f64, Option<f64>)>;
 
 /// A number with up to 6 decimals and no trailing zeros.
 fn short(v: f64) -> String {
-    let s = format!("{v:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.into() }
+    use crate::report::number::{fixed, trimmed};
+    trimmed(&fixed(v, 6))
 }
 
 /// The joint kinds present in the chain, revolute first: `(rotational, the joints of that kind)`.
@@ -182,6 +179,7 @@ pub fn joints_figure(a: &Analysis, t: &TrajectoryAnalysis) -> Figure {
             note: None,
             series,
             markers: Vec::new(),
+            categories: Vec::new(),
         }],
     }
 }
@@ -303,6 +301,7 @@ impl TolerancePanel<'_> {
             note: (!note.is_empty()).then(|| note.join("\n")),
             series: lines.series,
             markers: Vec::new(),
+            categories: Vec::new(),
         }
     }
 

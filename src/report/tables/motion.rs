@@ -26,7 +26,9 @@ fn rule_text(c: &Ctx, timing: &TimingSummary) -> String {
     let limits =
         |parts: [Option<String>; 2]| parts.into_iter().flatten().collect::<Vec<_>>().join(", ");
     match &timing.spec.rule {
-        TimingRule::Duration(t) => format!("duration {} s", short(format!("{t:.6}"))),
+        TimingRule::Duration(t) => {
+            format!("duration {} s", short(crate::report::number::fixed(*t, 6)))
+        }
         TimingRule::ToolLimits {
             speed,
             acceleration,
@@ -49,11 +51,7 @@ fn rule_text(c: &Ctx, timing: &TimingSummary) -> String {
 
 /// A number without trailing zeros (`2`, `0.25`).
 fn short(s: String) -> String {
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
+    crate::report::number::trimmed(&s)
 }
 
 /// `AB: 2.000000 s, quintic profile (duration 2 s); speed up to 0.468750 m/s at t = 1.000000 s,
