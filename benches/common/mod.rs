@@ -9,10 +9,10 @@ use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 /// Configurations cycled through per robot (a power of two: index with `& (CONFIGS - 1)`).
-pub const CONFIGS: usize = 64;
+pub(crate) const CONFIGS: usize = 64;
 
 /// One benchmarked robot.
-pub struct Robot {
+pub(crate) struct Robot {
     /// `rrr`, `ur5` or `panda`.
     pub name: &'static str,
     /// The URDF file.
@@ -27,7 +27,7 @@ pub struct Robot {
 
 impl Robot {
     /// Configuration `i` (cycled).
-    pub fn q(&self, i: usize) -> &[f64] {
+    pub(crate) fn q(&self, i: usize) -> &[f64] {
         let n = self.chain.dof();
         let k = i & (CONFIGS - 1);
         &self.qs[k * n..(k + 1) * n]
@@ -73,7 +73,7 @@ fn robot(name: &'static str, rel: &str, base: Option<&str>, tip: Option<&str>) -
 
 /// The paper's R-R-R, the UR5 (base_link to tool0) and the Panda (panda_link0 to panda_link8),
 /// the chains Pinocchio's timing program uses.
-pub fn robots() -> Vec<Robot> {
+pub(crate) fn robots() -> Vec<Robot> {
     vec![
         robot("rrr", "robots/rrr.urdf", None, None),
         robot(
@@ -92,7 +92,7 @@ pub fn robots() -> Vec<Robot> {
 }
 
 /// The k crate's serial chain of the same URDF and tip.
-pub fn k_chain(r: &Robot) -> k::SerialChain<f64> {
+pub(crate) fn k_chain(r: &Robot) -> k::SerialChain<f64> {
     let full = k::Chain::<f64>::from_urdf_file(&r.path).expect("k loads the URDF");
     let end = full.find(&r.tip_joint).expect("tip joint in k's chain");
     k::SerialChain::from_end(end)

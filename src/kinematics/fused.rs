@@ -45,7 +45,7 @@ pub(crate) struct Columns<T> {
 
 impl<T: Real> Columns<T> {
     #[inline(always)]
-    pub fn zero() -> Self {
+    pub(crate) fn zero() -> Self {
         let z = [T::splat(0.0); 3];
         Self {
             w: [z; MAX_COORDINATES],

@@ -23,15 +23,15 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-#[allow(dead_code)]
+#[allow(dead_code, unreachable_pub)] // an example's `pub fn run` is its API as a crate root, not here
 #[path = "../../examples/paper_rrr.rs"]
 mod paper_rrr;
 
-#[allow(dead_code)]
+#[allow(dead_code, unreachable_pub)] // an example's `pub fn run` is its API as a crate root, not here
 #[path = "../../examples/ur5_map.rs"]
 mod ur5_map;
 
-#[allow(dead_code)]
+#[allow(dead_code, unreachable_pub)] // an example's `pub fn run` is its API as a crate root, not here
 #[path = "../../examples/custom_urdf_errors.rs"]
 mod custom_urdf_errors;
 

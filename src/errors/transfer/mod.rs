@@ -86,7 +86,7 @@ pub(crate) enum FactorKind {
 
 impl FactorKind {
     /// `(r, p x r)`: the twist of a rotation `r` (rad, rotation vector) about `p`.
-    pub fn turn_twist(p: &Vector3<f64>, r: Vector3<f64>) -> Screw {
+    pub(crate) fn turn_twist(p: &Vector3<f64>, r: Vector3<f64>) -> Screw {
         Screw {
             w: r,
             v: p.cross(&r),

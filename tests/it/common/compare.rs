@@ -7,7 +7,7 @@ use nalgebra::{Dim, Matrix, Matrix4, RawStorage};
 /// Asserts that `a` and `b` have the same length and agree entry by entry to `tol` (absolute);
 /// a NaN never agrees.
 #[track_caller]
-pub fn assert_close(a: &[f64], b: &[f64], tol: f64, what: &str) {
+pub(crate) fn assert_close(a: &[f64], b: &[f64], tol: f64, what: &str) {
     assert_eq!(a.len(), b.len(), "{what}: lengths differ");
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
         assert!(
@@ -23,7 +23,7 @@ pub fn assert_close(a: &[f64], b: &[f64], tol: f64, what: &str) {
 /// (nalgebra 0.35 implements approx 0.5's traits, the dev-dependency is approx 0.7, so matrix
 /// comparisons go through slices.)
 #[track_caller]
-pub fn assert_close_n<const N: usize>(a: &[f64], b: &[f64], eps: f64, what: &str) {
+pub(crate) fn assert_close_n<const N: usize>(a: &[f64], b: &[f64], eps: f64, what: &str) {
     assert_eq!(a.len(), N, "{what}: left length");
     assert_eq!(b.len(), N, "{what}: right length");
     assert_close(a, b, eps, what);
@@ -32,7 +32,7 @@ pub fn assert_close_n<const N: usize>(a: &[f64], b: &[f64], eps: f64, what: &str
 /// The largest absolute difference between two matrices of the same shape (NaN if any entry
 /// differs by NaN).
 #[track_caller]
-pub fn max_abs_diff<R: Dim, C: Dim, S1, S2>(
+pub(crate) fn max_abs_diff<R: Dim, C: Dim, S1, S2>(
     a: &Matrix<f64, R, C, S1>,
     b: &Matrix<f64, R, C, S2>,
 ) -> f64
@@ -48,19 +48,19 @@ where
 }
 
 /// The 4 x 4 homogeneous matrix of a pose.
-pub fn h(p: &Pose) -> Matrix4<f64> {
+pub(crate) fn h(p: &Pose) -> Matrix4<f64> {
     p.to_homogeneous()
 }
 
 /// Step of the central differences. The truncation error is about `h^2 |T'''| / 6` and the
 /// rounding error about `eps |T| / h`; `h = 1e-5` balances them for these few-metre chains, with
 /// errors up to about 1e-9 over 20000 cases (with `h = 1e-6`, rounding alone reaches 3e-9).
-pub const FD_STEP: f64 = 1e-5;
+pub(crate) const FD_STEP: f64 = 1e-5;
 /// How far an analytic Jacobian may be from central differences of FK.
-pub const FD_TOL: f64 = 1e-8;
+pub(crate) const FD_TOL: f64 = 1e-8;
 
 /// The twist `(w, v)` of an element `[V] = [[w]x, v; 0, 0]` of se(3), angular first.
-pub fn twist_of(m: &Matrix4<f64>) -> [f64; 6] {
+pub(crate) fn twist_of(m: &Matrix4<f64>) -> [f64; 6] {
     [
         0.5 * (m[(2, 1)] - m[(1, 2)]),
         0.5 * (m[(0, 2)] - m[(2, 0)]),

@@ -13,28 +13,28 @@ use std::path::{Path, PathBuf};
 // ---------------------------------------------------------------------------------------------
 
 /// The repository's root folder.
-pub fn root() -> PathBuf {
+pub(crate) fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// A path inside the repository.
-pub fn repo(rel: &str) -> PathBuf {
+pub(crate) fn repo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
 /// A path inside the repository, as a string (for argument lists of `&str`).
-pub fn path(rel: &str) -> String {
+pub(crate) fn path(rel: &str) -> String {
     format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
 }
 
 /// A path relative to the repository root when it is inside it, for messages.
-pub fn name_of(p: &Path) -> String {
+pub(crate) fn name_of(p: &Path) -> String {
     p.strip_prefix(root()).unwrap_or(p).display().to_string()
 }
 
 /// The section `key:` of the bundled R-R-R config (`configs/rrr.yaml`), its YAML text: its first
 /// line, then up to the next top-level key (e.g. `geometric_errors`, `dynamics`).
-pub fn rrr_section(key: &str) -> String {
+pub(crate) fn rrr_section(key: &str) -> String {
     let text = std::fs::read_to_string(repo("configs/rrr.yaml")).unwrap();
     let start = text.find(&format!("\n{key}:")).expect(key) + 1;
     let mut section = String::new();
@@ -49,22 +49,22 @@ pub fn rrr_section(key: &str) -> String {
 }
 
 /// The bundled R-R-R (`robots/rrr.urdf`).
-pub fn rrr_urdf() -> PathBuf {
+pub(crate) fn rrr_urdf() -> PathBuf {
     repo("robots/rrr.urdf")
 }
 
 /// The UR5 of the Pinocchio reference (`tests/data/reference/urdf/ur5_robot.urdf`).
-pub fn ur5_urdf() -> PathBuf {
+pub(crate) fn ur5_urdf() -> PathBuf {
     repo("tests/data/reference/urdf/ur5_robot.urdf")
 }
 
 /// The bundled PUMA 560 (`robots/puma560.urdf`).
-pub fn puma_urdf() -> PathBuf {
+pub(crate) fn puma_urdf() -> PathBuf {
     repo("robots/puma560.urdf")
 }
 
 /// Every URDF file of `robots/` and `tests/data/reference/urdf/`, sorted.
-pub fn urdf_files() -> Vec<PathBuf> {
+pub(crate) fn urdf_files() -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in ["robots", "tests/data/reference/urdf"] {
         let entries = std::fs::read_dir(repo(dir)).unwrap_or_else(|e| panic!("{dir}: {e}"));
@@ -86,7 +86,7 @@ pub fn urdf_files() -> Vec<PathBuf> {
 }
 
 /// The files the bundled analysis writes besides its figures and report.
-pub const BUNDLED_OUTPUTS: [&str; 5] = [
+pub(crate) const BUNDLED_OUTPUTS: [&str; 5] = [
     "summary.json",
     "P0_corners.csv",
     "AB.csv",
@@ -99,19 +99,19 @@ pub const BUNDLED_OUTPUTS: [&str; 5] = [
 // ---------------------------------------------------------------------------------------------
 
 /// The tool point (p1, p2, p3) in frame 3 of the paper's R-R-R (m).
-pub const P: [f64; 3] = [0.15, 0.60, 0.40];
+pub(crate) const P: [f64; 3] = [0.15, 0.60, 0.40];
 /// The R-R-R's link lengths (m): joint 2's axis at height L1, link 2 of length L2.
-pub const L1: f64 = 1.0;
-pub const L2: f64 = 1.0;
+pub(crate) const L1: f64 = 1.0;
+pub(crate) const L2: f64 = 1.0;
 
 /// The paper's allowed errors |dx|, |dy|, |dz| (m).
-pub const DA: [f64; 3] = [0.0075, 0.0075, 0.0125];
+pub(crate) const DA: [f64; 3] = [0.0075, 0.0075, 0.0125];
 
 /// The paper's point P0 (m).
-pub const P0: [f64; 3] = [-0.25, 1.50, 1.50];
+pub(crate) const P0: [f64; 3] = [-0.25, 1.50, 1.50];
 
 /// The chain a file loads by default, or to the tip `chainacc init` would guess.
-pub fn load_or_guess_tip(path: &Path) -> Chain {
+pub(crate) fn load_or_guess_tip(path: &Path) -> Chain {
     chainacc::load_chain(path, &ChainSpec::default()).unwrap_or_else(|_| {
         let tip = urdf::guess_tip_in_file(path, None).unwrap().tip;
         let spec = ChainSpec {
@@ -123,27 +123,27 @@ pub fn load_or_guess_tip(path: &Path) -> Chain {
 }
 
 /// The paper's allowed errors as [`Allowed`].
-pub fn paper_allowed() -> Allowed {
+pub(crate) fn paper_allowed() -> Allowed {
     Allowed::new(DA[0], DA[1], DA[2]).unwrap()
 }
 
 /// Degrees to radians, entry by entry.
-pub fn rad(v: &[f64]) -> Vec<f64> {
+pub(crate) fn rad(v: &[f64]) -> Vec<f64> {
     v.iter().map(|x| x.to_radians()).collect()
 }
 
 /// Radians to degrees, entry by entry.
-pub fn deg(v: &[f64]) -> Vec<f64> {
+pub(crate) fn deg(v: &[f64]) -> Vec<f64> {
     v.iter().map(|x| x.to_degrees()).collect()
 }
 
 /// The bundled R-R-R with its default chain (base_link to tool_point).
-pub fn rrr_chain() -> Chain {
+pub(crate) fn rrr_chain() -> Chain {
     urdf::load_chain(rrr_urdf(), &ChainSpec::default()).expect("bundled URDF loads")
 }
 
 /// The paper's R-R-R as the config has it: base_link to link3 with the tool point P.
-pub fn rrr_tool_chain() -> Chain {
+pub(crate) fn rrr_tool_chain() -> Chain {
     let spec = ChainSpec {
         base: None,
         tip: Some("link3".into()),
@@ -153,17 +153,17 @@ pub fn rrr_tool_chain() -> Chain {
 }
 
 /// The bundled R-R-R and the paper's branch at P0, (15.123148, 36.939668, -78.679049) deg.
-pub fn rrr() -> (Chain, Vec<f64>) {
+pub(crate) fn rrr() -> (Chain, Vec<f64>) {
     (rrr_chain(), rad(&[15.123148, 36.939668, -78.679049]))
 }
 
 /// P0 as an IK target.
-pub fn p0() -> Target {
+pub(crate) fn p0() -> Target {
     Target::Position(Vector3::from(P0))
 }
 
 /// The paper's branch at P0, solved by IK from (15, 37, -79) deg.
-pub fn paper_branch(chain: &Chain) -> Vec<f64> {
+pub(crate) fn paper_branch(chain: &Chain) -> Vec<f64> {
     ik::solve(
         chain,
         &p0(),
@@ -179,7 +179,7 @@ pub fn paper_branch(chain: &Chain) -> Vec<f64> {
 // ---------------------------------------------------------------------------------------------
 
 /// The UR5 of the Pinocchio reference, base_link to tool0.
-pub fn ur5_chain() -> Chain {
+pub(crate) fn ur5_chain() -> Chain {
     let spec = ChainSpec {
         base: Some("base_link".into()),
         tip: Some("tool0".into()),
@@ -191,17 +191,17 @@ pub fn ur5_chain() -> Chain {
 }
 
 /// The UR5 at a regular configuration.
-pub fn ur5() -> (Chain, Vec<f64>) {
+pub(crate) fn ur5() -> (Chain, Vec<f64>) {
     (ur5_chain(), vec![0.4, -1.1, 1.3, -0.7, 0.9, 0.2])
 }
 
 /// The bundled PUMA 560 with its default chain (base_link to flange).
-pub fn puma_chain() -> Chain {
+pub(crate) fn puma_chain() -> Chain {
     urdf::load_chain(puma_urdf(), &ChainSpec::default()).expect("bundled URDF")
 }
 
 /// The PUMA 560's first three joints, to link3 with the wrist centre (a3, d4, d3) as the tool.
-pub fn puma_wrist_chain() -> Chain {
+pub(crate) fn puma_wrist_chain() -> Chain {
     let spec = ChainSpec {
         base: None,
         tip: Some("link3".into()),
@@ -217,7 +217,7 @@ pub fn puma_wrist_chain() -> Chain {
 
 /// A random configuration within the joint limits (angles within [-pi, pi] where a joint has
 /// none, prismatic values within [-0.5, 0.5] m).
-pub fn random_q(chain: &Chain, rng: &mut rand_pcg::Pcg64) -> Vec<f64> {
+pub(crate) fn random_q(chain: &Chain, rng: &mut rand_pcg::Pcg64) -> Vec<f64> {
     use rand::RngExt;
     use std::f64::consts::PI;
     chain

@@ -4,7 +4,7 @@ use nalgebra::DMatrix;
 use serde_json::Value;
 
 /// The numbers of a JSON array.
-pub fn f64s(v: &Value) -> Vec<f64> {
+pub(crate) fn f64s(v: &Value) -> Vec<f64> {
     v.as_array()
         .unwrap_or_else(|| panic!("not an array: {v}"))
         .iter()
@@ -13,14 +13,14 @@ pub fn f64s(v: &Value) -> Vec<f64> {
 }
 
 /// The string under `key`.
-pub fn str_of<'a>(v: &'a Value, key: &str) -> &'a str {
+pub(crate) fn str_of<'a>(v: &'a Value, key: &str) -> &'a str {
     v[key]
         .as_str()
         .unwrap_or_else(|| panic!("key '{key}' is not a string"))
 }
 
 /// The array of numbers under `key`.
-pub fn vec_of(v: &Value, key: &str) -> Vec<f64> {
+pub(crate) fn vec_of(v: &Value, key: &str) -> Vec<f64> {
     v[key]
         .as_array()
         .unwrap_or_else(|| panic!("key '{key}' is not an array"))
@@ -33,7 +33,7 @@ pub fn vec_of(v: &Value, key: &str) -> Vec<f64> {
 }
 
 /// The matrix under `key`, stored as a list of rows.
-pub fn matrix_of(v: &Value, key: &str) -> DMatrix<f64> {
+pub(crate) fn matrix_of(v: &Value, key: &str) -> DMatrix<f64> {
     let rows: Vec<Vec<f64>> = v[key]
         .as_array()
         .unwrap_or_else(|| panic!("key '{key}' is not an array of rows"))
@@ -55,7 +55,7 @@ pub fn matrix_of(v: &Value, key: &str) -> DMatrix<f64> {
 }
 
 /// The names of a block's `parameters` (objects with a `name`), in order.
-pub fn parameter_names(block: &Value) -> Vec<String> {
+pub(crate) fn parameter_names(block: &Value) -> Vec<String> {
     block["parameters"]
         .as_array()
         .unwrap_or_else(|| panic!("no parameters array: {block}"))

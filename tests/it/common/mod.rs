@@ -16,13 +16,13 @@
 //! Every test binary compiles this module and uses only part of it.
 #![allow(dead_code)]
 
-pub mod cli;
-pub mod compare;
-pub mod fixtures;
-pub mod fuzz;
-pub mod json;
-pub mod reference;
-pub mod rnea;
-pub mod strategies;
-pub mod stream;
-pub mod xacro;
+pub(crate) mod cli;
+pub(crate) mod compare;
+pub(crate) mod fixtures;
+pub(crate) mod fuzz;
+pub(crate) mod json;
+pub(crate) mod reference;
+pub(crate) mod rnea;
+pub(crate) mod strategies;
+pub(crate) mod stream;
+pub(crate) mod xacro;

@@ -18,31 +18,31 @@ use serde_json::Value;
 use std::path::PathBuf;
 
 /// How far chainacc's FK (position in m, rotation entries) may be from Pinocchio's.
-pub const POSE_TOL: f64 = 1e-10;
+pub(crate) const POSE_TOL: f64 = 1e-10;
 /// How far chainacc's Jacobians may be from Pinocchio's.
-pub const JAC_TOL: f64 = 1e-9;
+pub(crate) const JAC_TOL: f64 = 1e-9;
 
 /// `tests/data/reference`: `pinocchio/` (the values) and `urdf/` (the URDFs they were computed on).
-pub fn reference_dir() -> PathBuf {
+pub(crate) fn reference_dir() -> PathBuf {
     repo("tests/data/reference")
 }
 
 /// One file of `tests/data/reference/pinocchio/`.
-pub fn read_json(name: &str) -> Value {
+pub(crate) fn read_json(name: &str) -> Value {
     let path = reference_dir().join("pinocchio").join(name);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// A Pinocchio reference and the text of the URDF it was computed on.
-pub struct Reference {
+pub(crate) struct Reference {
     pub file: String,
     pub json: Value,
     pub urdf_text: String,
 }
 
 /// Every `ref_*.json` of the pinocchio folder, sorted by file name.
-pub fn references() -> Vec<Reference> {
+pub(crate) fn references() -> Vec<Reference> {
     let dir = reference_dir().join("pinocchio");
     let mut out = Vec::new();
     for e in std::fs::read_dir(&dir).expect("pinocchio folder") {
@@ -68,18 +68,18 @@ pub fn references() -> Vec<Reference> {
 }
 
 /// The references computed on this URDF text.
-pub fn references_of<'a>(text: &str, refs: &'a [Reference]) -> Vec<&'a Reference> {
+pub(crate) fn references_of<'a>(text: &str, refs: &'a [Reference]) -> Vec<&'a Reference> {
     refs.iter().filter(|r| r.urdf_text == text).collect()
 }
 
 /// The chain of a reference: its URDF copy, from its base link to its tip link.
-pub fn load(reference: &Value) -> Chain {
+pub(crate) fn load(reference: &Value) -> Chain {
     let urdf = reference_dir().join("urdf").join(str_of(reference, "urdf"));
     load_chain(&urdf, &spec_of(reference)).unwrap_or_else(|e| panic!("{}: {e}", urdf.display()))
 }
 
 /// The base and tip of a reference.
-pub fn spec_of(reference: &Value) -> ChainSpec {
+pub(crate) fn spec_of(reference: &Value) -> ChainSpec {
     ChainSpec {
         base: Some(str_of(reference, "base_link").to_string()),
         tip: Some(str_of(reference, "tip_link").to_string()),
@@ -89,7 +89,7 @@ pub fn spec_of(reference: &Value) -> ChainSpec {
 
 /// The chain's moving joints are the reference's, in order.
 #[track_caller]
-pub fn check_joint_names(chain: &Chain, reference: &Value, what: &str) {
+pub(crate) fn check_joint_names(chain: &Chain, reference: &Value, what: &str) {
     let expected: Vec<&str> = reference["joint_names"]
         .as_array()
         .expect("joint_names")
@@ -101,7 +101,7 @@ pub fn check_joint_names(chain: &Chain, reference: &Value, what: &str) {
 }
 
 /// A 6 x n Jacobian in Pinocchio's order (linear rows first) from chainacc's linear and angular rows.
-pub fn linear_first(linear: &Matrix3xX<f64>, angular: &Matrix3xX<f64>) -> DMatrix<f64> {
+pub(crate) fn linear_first(linear: &Matrix3xX<f64>, angular: &Matrix3xX<f64>) -> DMatrix<f64> {
     let n = linear.ncols();
     DMatrix::from_fn(6, n, |i, j| {
         if i < 3 {
@@ -113,14 +113,14 @@ pub fn linear_first(linear: &Matrix3xX<f64>, angular: &Matrix3xX<f64>) -> DMatri
 }
 
 /// Three rows of a 6 x n Jacobian, from row `from`.
-pub fn rows(m: &Matrix6xX<f64>, from: usize) -> Matrix3xX<f64> {
+pub(crate) fn rows(m: &Matrix6xX<f64>, from: usize) -> Matrix3xX<f64> {
     m.fixed_rows::<3>(from).into_owned()
 }
 
 /// FK and the three Jacobians of `chain` at one reference sample (`what` names it in the
 /// messages); returns the largest errors (pose, Jacobians).
 #[track_caller]
-pub fn check_sample(chain: &Chain, s: &Value, what: &str) -> (f64, f64) {
+pub(crate) fn check_sample(chain: &Chain, s: &Value, what: &str) -> (f64, f64) {
     let q = vec_of(s, "q");
     assert_eq!(q.len(), chain.dof(), "{what}: q length");
 
@@ -158,7 +158,7 @@ pub fn check_sample(chain: &Chain, s: &Value, what: &str) -> (f64, f64) {
 /// The joint names, then FK and the three Jacobians at every sample of a reference (`what`
 /// names it in the messages); returns the largest errors (pose, Jacobians).
 #[track_caller]
-pub fn check_reference(chain: &Chain, reference: &Value, what: &str) -> (f64, f64) {
+pub(crate) fn check_reference(chain: &Chain, reference: &Value, what: &str) -> (f64, f64) {
     check_joint_names(chain, reference, what);
     let samples = reference["samples"].as_array().expect("samples");
     assert!(!samples.is_empty(), "{what}: no samples");

@@ -24,7 +24,7 @@ use nalgebra::Vector3;
 
 /// `tau(q, q', q'')` of `model` by the base-frame recursion; `gravity` false leaves gravity out
 /// (the velocity and acceleration terms alone).
-pub fn rnea_base_frame(
+pub(crate) fn rnea_base_frame(
     model: &Model,
     q: &[f64],
     qd: &[f64],

@@ -12,7 +12,7 @@ use chainacc::report;
 
 /// The one trajectory of a config, analysed and written into a folder as `chainacc analyze`
 /// writes it (its per-sample CSV files streamed while it is analysed).
-pub struct Run {
+pub(crate) struct Run {
     pub chain: Chain,
     pub settings: Settings,
     /// The folder written.
@@ -22,22 +22,22 @@ pub struct Run {
 
 impl Run {
     /// The trajectory (its kept samples only).
-    pub fn trajectory(&self) -> &TrajectoryAnalysis {
+    pub(crate) fn trajectory(&self) -> &TrajectoryAnalysis {
         &self.written.analysis.trajectories[0]
     }
 
     /// The trajectory's settings.
-    pub fn spec(&self) -> &TrajectorySpec {
+    pub(crate) fn spec(&self) -> &TrajectorySpec {
         &self.settings.trajectories[0]
     }
 
     /// The contents of file `name` of the folder.
-    pub fn read(&self, name: &str) -> Vec<u8> {
+    pub(crate) fn read(&self, name: &str) -> Vec<u8> {
         std::fs::read(self.dir.path().join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
     }
 
     /// The indices of the kept samples.
-    pub fn kept(&self) -> Vec<usize> {
+    pub(crate) fn kept(&self) -> Vec<usize> {
         self.trajectory().samples.iter().map(|s| s.index).collect()
     }
 }
@@ -46,7 +46,7 @@ impl Run {
 /// it keeps some of its samples only (fewer than `kept_below`), in path order, the first and the
 /// last among them, that its per-sample CSV files were streamed (not built in memory) and that
 /// no file is left under a temporary name.
-pub fn write(cfg: &LoadedConfig, samples: usize, kept_below: usize) -> Run {
+pub(crate) fn write(cfg: &LoadedConfig, samples: usize, kept_below: usize) -> Run {
     let (chain, settings) = cfg.resolve().unwrap();
     assert!(chainacc::analysis::stream::streams(
         &settings.trajectories[0]
@@ -83,7 +83,11 @@ pub fn write(cfg: &LoadedConfig, samples: usize, kept_below: usize) -> Run {
 /// The joint values of every sample of `spec` from the kinematics alone: the whole path followed
 /// at once (`trajectory::follow`, IK warm-started sample after sample), or a joint path's given
 /// values; with the waypoints' path parameters and tool-point targets.
-pub fn joints_along(chain: &Chain, spec: &TrajectorySpec, settings: &Settings) -> Vec<Vec<f64>> {
+pub(crate) fn joints_along(
+    chain: &Chain,
+    spec: &TrajectorySpec,
+    settings: &Settings,
+) -> Vec<Vec<f64>> {
     let waypoints = trajectory::sample(&spec.path, spec.samples).unwrap();
     match &spec.path {
         PathSpec::Cartesian(_) => {
@@ -112,7 +116,7 @@ pub fn joints_along(chain: &Chain, spec: &TrajectorySpec, settings: &Settings) -
 
 /// Asserts that `a` is `b` to `rel` relative to the larger of `|b|` and `floor`.
 #[track_caller]
-pub fn assert_near(a: f64, b: f64, rel: f64, floor: f64, what: &str) {
+pub(crate) fn assert_near(a: f64, b: f64, rel: f64, floor: f64, what: &str) {
     assert!(
         (a - b).abs() <= rel * b.abs().max(floor),
         "{what}: {a} vs {b} (relative {rel})"
@@ -120,7 +124,7 @@ pub fn assert_near(a: f64, b: f64, rel: f64, floor: f64, what: &str) {
 }
 
 /// The rows of a CSV text (header first), split at commas (numbers only, or text without commas).
-pub fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
+pub(crate) fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
     let text = std::str::from_utf8(text).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
@@ -132,19 +136,19 @@ pub fn table(text: &[u8]) -> (Vec<String>, Vec<Vec<String>>) {
 
 /// The position of column `name` in `header`.
 #[track_caller]
-pub fn column(header: &[String], name: &str) -> usize {
+pub(crate) fn column(header: &[String], name: &str) -> usize {
     header.iter().position(|h| h == name).expect(name)
 }
 
 /// The contents of file `name` among `files` (as [`report::output_files`] returns them).
-pub fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
+pub(crate) fn file<'a>(files: &'a [(String, Vec<u8>)], name: &str) -> &'a [u8] {
     &files.iter().find(|(n, _)| n == name).expect(name).1
 }
 
 /// Each of the columns `plotted` of a per-sample CSV (`rows[k]` the row of sample `k`) has its
 /// smallest and its largest value at a `kept` sample, over the whole path and within each of the
 /// figure's stretches (`FIGURE_BUCKETS` equal ones).
-pub fn stretch_extremes_kept(
+pub(crate) fn stretch_extremes_kept(
     header: &[String],
     rows: &[Vec<String>],
     plotted: &[usize],
@@ -187,7 +191,7 @@ pub fn stretch_extremes_kept(
 
 /// The samples of the first largest and the first smallest of `values` (the turning values'
 /// rule, found by a plain scan).
-pub fn first_extremes(values: &[f64]) -> (usize, usize) {
+pub(crate) fn first_extremes(values: &[f64]) -> (usize, usize) {
     let (mut hi, mut lo) = (0, 0);
     for k in 1..values.len() {
         if values[k] > values[hi] {
@@ -202,7 +206,7 @@ pub fn first_extremes(values: &[f64]) -> (usize, usize) {
 
 /// The columns of a `_geometric.csv` header the pose-error figure plots: the signed first-order
 /// components `linear_d..` and the bounds (worst case, 3 sigma, exact).
-pub fn pose_error_columns(header: &[String]) -> Vec<usize> {
+pub(crate) fn pose_error_columns(header: &[String]) -> Vec<usize> {
     header
         .iter()
         .enumerate()
@@ -218,7 +222,7 @@ pub fn pose_error_columns(header: &[String]) -> Vec<usize> {
 
 /// The sample of index `index` among the kept ones.
 #[track_caller]
-pub fn kept_sample(t: &TrajectoryAnalysis, index: usize) -> &Sample {
+pub(crate) fn kept_sample(t: &TrajectoryAnalysis, index: usize) -> &Sample {
     t.sample(index)
         .unwrap_or_else(|| panic!("sample {index} not kept"))
 }

@@ -5,26 +5,26 @@
 use std::path::PathBuf;
 
 /// Every UR type of `ur_description`.
-pub const UR_TYPES: [&str; 9] = [
+pub(crate) const UR_TYPES: [&str; 9] = [
     "ur3", "ur3e", "ur5", "ur5e", "ur10", "ur10e", "ur16e", "ur20", "ur30",
 ];
 /// Every Franka arm of `franka_description`.
-pub const FRANKA_ARMS: [&str; 3] = ["fr3", "fp3", "fer"];
+pub(crate) const FRANKA_ARMS: [&str; 3] = ["fr3", "fp3", "fer"];
 
 /// `tests/data/xacro`.
-pub fn data_dir() -> PathBuf {
+pub(crate) fn data_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/xacro")
 }
 
 /// The args as owned pairs.
-pub fn owned(args: &[(&str, &str)]) -> Vec<(String, String)> {
+pub(crate) fn owned(args: &[(&str, &str)]) -> Vec<(String, String)> {
     args.iter()
         .map(|(k, v)| (k.to_string(), v.to_string()))
         .collect()
 }
 
 /// The two test packages and their folders.
-pub fn test_packages() -> Vec<(String, PathBuf)> {
+pub(crate) fn test_packages() -> Vec<(String, PathBuf)> {
     let data = data_dir();
     vec![
         ("ur_description".into(), data.join("ur_description")),
@@ -33,7 +33,7 @@ pub fn test_packages() -> Vec<(String, PathBuf)> {
 }
 
 /// A reference variant: its name in `expected/`, the file below [`data_dir`] and the args.
-pub type Variant = (
+pub(crate) type Variant = (
     &'static str,
     &'static str,
     &'static [(&'static str, &'static str)],
@@ -41,7 +41,7 @@ pub type Variant = (
 
 /// The further variants of `expected/`: safety controllers and a prefix, self-collision links
 /// and ros2_control, another end effector, two arms from one file.
-pub const VARIANTS: [Variant; 4] = [
+pub(crate) const VARIANTS: [Variant; 4] = [
     (
         "extra_ur10e_safety_prefix",
         "ur_description/urdf/ur.urdf.xacro",
@@ -70,7 +70,7 @@ pub const VARIANTS: [Variant; 4] = [
 ];
 
 /// The reference output without the banner comment Python xacro adds.
-pub fn without_banner(urdf: &str) -> String {
+pub(crate) fn without_banner(urdf: &str) -> String {
     urdf.lines()
         .filter(|l| !(l.starts_with("<!-- |") || l.starts_with("<!-- ====")))
         .collect::<Vec<_>>()

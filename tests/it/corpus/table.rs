@@ -6,14 +6,14 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// `tests/data/corpus/expected.txt`.
-pub fn table_path() -> PathBuf {
+pub(super) fn table_path() -> PathBuf {
     repo("tests/data/corpus/expected.txt")
 }
 
 /// The reasons of a refusal (or a failed analysis) as the table writes them: the part of the
 /// message that says why. A message that holds none is written whole (and then needs a reason of
 /// its own, and a line in the README).
-pub const REASONS: &[&str] = &[
+pub(super) const REASONS: &[&str] = &[
     "the file is empty",
     "the robot has no <link>",
     "which does not exist",
@@ -30,7 +30,7 @@ pub const REASONS: &[&str] = &[
 
 /// One line of the table: `file | what | outcome | detail`.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
-pub struct Line {
+pub(super) struct Line {
     pub file: String,
     /// `init`, or `leaf NAME`.
     pub what: String,
@@ -41,7 +41,7 @@ pub struct Line {
 }
 
 impl Line {
-    pub fn text(&self) -> String {
+    pub(super) fn text(&self) -> String {
         format!(
             "{} | {} | {} | {}",
             self.file, self.what, self.outcome, self.detail
@@ -49,7 +49,7 @@ impl Line {
     }
 
     /// Whether an observed line (with the whole message as its detail) is this expected one.
-    pub fn matches(&self, observed: &Line) -> bool {
+    pub(super) fn matches(&self, observed: &Line) -> bool {
         (&self.file, &self.what, &self.outcome)
             == (&observed.file, &observed.what, &observed.outcome)
             && if self.outcome == "loads" {
@@ -61,7 +61,7 @@ impl Line {
 }
 
 /// The reason the table writes for a message.
-pub fn reason_of(message: &str) -> String {
+pub(super) fn reason_of(message: &str) -> String {
     REASONS
         .iter()
         .find(|r| message.contains(*r))
@@ -69,7 +69,7 @@ pub fn reason_of(message: &str) -> String {
 }
 
 /// The lines of the table (comments and empty lines skipped).
-pub fn read_table() -> Vec<Line> {
+pub(super) fn read_table() -> Vec<Line> {
     let text = std::fs::read_to_string(table_path()).expect("tests/data/corpus/expected.txt");
     let mut lines = Vec::new();
     for (i, l) in text.lines().enumerate() {
@@ -90,7 +90,7 @@ pub fn read_table() -> Vec<Line> {
 
 /// Every observed line against the table: the lines missing from it, the lines it has that did
 /// not happen.
-pub fn compare(expected: &[Line], observed: &[Line]) -> Vec<String> {
+pub(super) fn compare(expected: &[Line], observed: &[Line]) -> Vec<String> {
     let mut problems = Vec::new();
     for ob in observed {
         if !expected.iter().any(|e| e.matches(ob)) {
@@ -148,7 +148,7 @@ const TABLE_HEADER: &str = "\
 ";
 
 /// Writes the table from the observed lines of every file (by file name).
-pub fn record(observed: &BTreeMap<String, Vec<Line>>) {
+pub(super) fn record(observed: &BTreeMap<String, Vec<Line>>) {
     let mut out = String::from(TABLE_HEADER);
     for (file, lines) in observed {
         out.push('\n');
@@ -176,7 +176,7 @@ pub fn record(observed: &BTreeMap<String, Vec<Line>>) {
 }
 
 /// The guide's chapter "What chainacc refuses, and why" (`docs/src/refuses.md`).
-pub fn readme_refusals() -> String {
+pub(super) fn readme_refusals() -> String {
     std::fs::read_to_string(repo("docs/src/refuses.md"))
         .expect("the guide's chapter \"What chainacc refuses, and why\" (docs/src/refuses.md)")
 }

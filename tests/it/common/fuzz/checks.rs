@@ -14,7 +14,7 @@ use nalgebra::Vector3;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
-pub fn one_line(what: &str, e: &chainacc::Error) -> Result<(), String> {
+pub(crate) fn one_line(what: &str, e: &chainacc::Error) -> Result<(), String> {
     let s = e.to_string();
     if s.contains('\n') || s.contains('\r') || s.trim().is_empty() {
         return Err(format!(
@@ -24,7 +24,10 @@ pub fn one_line(what: &str, e: &chainacc::Error) -> Result<(), String> {
     Ok(())
 }
 
-pub fn all_finite<'a>(what: &str, values: impl IntoIterator<Item = &'a f64>) -> Result<(), String> {
+pub(crate) fn all_finite<'a>(
+    what: &str,
+    values: impl IntoIterator<Item = &'a f64>,
+) -> Result<(), String> {
     for v in values {
         if !v.is_finite() {
             return Err(format!("{what}: {v} is not finite"));
@@ -33,13 +36,13 @@ pub fn all_finite<'a>(what: &str, values: impl IntoIterator<Item = &'a f64>) -> 
     Ok(())
 }
 
-pub fn pose_finite(what: &str, p: &Pose) -> Result<(), String> {
+pub(crate) fn pose_finite(what: &str, p: &Pose) -> Result<(), String> {
     all_finite(what, p.to_homogeneous().iter())
 }
 
 /// The largest difference of two poses: rotation entries absolute, translation relative to
 /// `scale` (m).
-pub fn pose_diff(a: &Pose, b: &Pose, scale: f64) -> f64 {
+pub(crate) fn pose_diff(a: &Pose, b: &Pose, scale: f64) -> f64 {
     let dr = (a.rotation.matrix() - b.rotation.matrix()).abs().max();
     let dt = (a.translation.vector - b.translation.vector).abs().max() / scale;
     dr.max(dt)
@@ -47,7 +50,7 @@ pub fn pose_diff(a: &Pose, b: &Pose, scale: f64) -> f64 {
 
 /// A length scale of the chain (m): 1 plus every translation it holds, so that every tool point
 /// at joint values |q| <= 1 m (prismatic) is within it.
-pub fn chain_scale(chain: &Chain) -> f64 {
+pub(crate) fn chain_scale(chain: &Chain) -> f64 {
     let t = |p: &Pose| p.translation.vector.norm();
     1.0 + chain
         .motions()
@@ -60,7 +63,7 @@ pub fn chain_scale(chain: &Chain) -> f64 {
 }
 
 /// Everything a [`Chain`] holds is finite and consistent.
-pub fn check_chain(chain: &Chain) -> Result<(), String> {
+pub(crate) fn check_chain(chain: &Chain) -> Result<(), String> {
     if chain.dof() == 0 || chain.screws().len() != chain.motions().len() {
         return Err(format!(
             "{} joints, {} moving joints, {} screws",
@@ -117,7 +120,7 @@ pub fn check_chain(chain: &Chain) -> Result<(), String> {
 }
 
 /// Joint values from `u` in [-1, 1]: angles in [-pi, pi], prismatic values in [-1, 1] m.
-pub fn joint_values(chain: &Chain, u: &[f64]) -> Vec<f64> {
+pub(crate) fn joint_values(chain: &Chain, u: &[f64]) -> Vec<f64> {
     chain
         .joints()
         .iter()
@@ -131,21 +134,21 @@ pub fn joint_values(chain: &Chain, u: &[f64]) -> Vec<f64> {
 
 /// Which of the more expensive checks to run on a chain.
 #[derive(Debug, Clone, Copy)]
-pub struct Depth {
+pub(crate) struct Depth {
     pub ik: bool,
     pub certify: bool,
 }
 
 /// What [`check_kinematics`] reached, for the counters.
 #[derive(Default)]
-pub struct Reached {
+pub(crate) struct Reached {
     pub ik_branches: bool,
     pub tolerances: bool,
     pub certified: bool,
 }
 
 /// Every kinematic computation on `chain` at `q`, with its identities.
-pub fn check_kinematics(
+pub(crate) fn check_kinematics(
     chain: &Chain,
     q: &[f64],
     u: &[f64],
@@ -421,7 +424,7 @@ pub fn check_kinematics(
     Ok(reached)
 }
 
-pub fn check_solution(
+pub(crate) fn check_solution(
     chain: &Chain,
     s: &ik::IkSolution,
     target: &Vector3<f64>,
@@ -447,7 +450,7 @@ pub fn check_solution(
     Ok(())
 }
 
-pub fn check_tolerances(
+pub(crate) fn check_tolerances(
     chain: &Chain,
     jp: &nalgebra::Matrix3xX<f64>,
     allowed: &Allowed,
@@ -520,12 +523,12 @@ pub fn check_tolerances(
 
 /// Every f64 in a result, through its YAML value (which keeps NaN and the infinities, where JSON
 /// would turn them into `null`); `allow(path, x)` accepts a documented non-finite value.
-pub fn non_finite<T: serde::Serialize>(
+pub(crate) fn non_finite<T: serde::Serialize>(
     what: &str,
     value: &T,
     allow: &dyn Fn(&str, f64) -> bool,
 ) -> Result<(), String> {
-    pub fn walk(
+    pub(crate) fn walk(
         v: &serde_yaml::Value,
         path: &mut String,
         allow: &dyn Fn(&str, f64) -> bool,
@@ -562,7 +565,7 @@ pub fn non_finite<T: serde::Serialize>(
 }
 
 /// No NaN or infinity anywhere in an analysis, but for the known issue below.
-pub fn non_finite_in(a: &analysis::Analysis, tiny_allowed: bool) -> Result<(), String> {
+pub(crate) fn non_finite_in(a: &analysis::Analysis, tiny_allowed: bool) -> Result<(), String> {
     non_finite("the analysis", a, &|path, x| {
         x == f64::NEG_INFINITY && tiny_allowed && path.contains("log_volume")
     })

@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::sync::OnceLock;
 
 /// configs/rrr.yaml with its `urdf:` made absolute.
-pub fn base_config() -> &'static str {
+pub(crate) fn base_config() -> &'static str {
     static TEXT: OnceLock<String> = OnceLock::new();
     TEXT.get_or_init(|| {
         let text = std::fs::read_to_string(repo("configs/rrr.yaml")).expect("configs/rrr.yaml");
@@ -31,11 +31,11 @@ pub fn base_config() -> &'static str {
 
 /// The most trajectory samples a fuzz case runs (more is clamped to this, unless it is above the
 /// library's own limit, which must then be refused).
-pub const FUZZ_SAMPLES: usize = 200;
+pub(crate) const FUZZ_SAMPLES: usize = 200;
 
 /// Bounds the work of one config: no certification, at most [`FUZZ_SAMPLES`] samples a
 /// trajectory and 200 Monte Carlo samples, every branch only at points.
-pub fn bound_config(cfg: &mut LoadedConfig) {
+pub(crate) fn bound_config(cfg: &mut LoadedConfig) {
     let c = &mut cfg.config;
     c.certify = false;
     if let Some(m) = &mut c.monte_carlo
@@ -57,7 +57,7 @@ pub fn bound_config(cfg: &mut LoadedConfig) {
 }
 
 /// The output files `chainacc analyze` writes for an analysis of `cfg`.
-pub fn output_files(
+pub(crate) fn output_files(
     a: &analysis::Analysis,
     cfg: &LoadedConfig,
 ) -> Result<Vec<(String, Vec<u8>)>, String> {

@@ -8,7 +8,7 @@ use chainacc::dynamics::{self, Model, Workspace};
 
 /// Inverse and forward dynamics, the mass matrix and the regressor at `q` (with rates and
 /// accelerations made from it).
-pub fn check_dynamics(chain: &Chain, q: &[f64]) -> Result<(), String> {
+pub(crate) fn check_dynamics(chain: &Chain, q: &[f64]) -> Result<(), String> {
     let model = match Model::new(chain) {
         Ok(m) => m,
         Err(e) => return one_line("dynamics::Model::new", &e),

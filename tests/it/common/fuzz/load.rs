@@ -14,7 +14,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 /// A URDF to start from, with the chain it loads unmutated.
-pub struct Seed {
+pub(crate) struct Seed {
     pub name: String,
     pub text: String,
     pub base: String,
@@ -23,7 +23,7 @@ pub struct Seed {
 
 impl Seed {
     /// The spec with the seed's tip (and the default base).
-    pub fn tip_spec(&self) -> ChainSpec {
+    pub(crate) fn tip_spec(&self) -> ChainSpec {
         ChainSpec {
             base: None,
             tip: Some(self.tip.clone()),
@@ -34,7 +34,7 @@ impl Seed {
 
 /// The seed robots: every URDF of the repository once (by content), with the chain
 /// [`urdf::guess_tip`] chooses.
-pub fn seeds() -> &'static [Seed] {
+pub(crate) fn seeds() -> &'static [Seed] {
     static SEEDS: OnceLock<Vec<Seed>> = OnceLock::new();
     SEEDS.get_or_init(|| {
         let mut out: Vec<Seed> = Vec::new();
@@ -63,13 +63,13 @@ pub fn seeds() -> &'static [Seed] {
 }
 
 /// Allowed errors |dx|, |dy|, |dz| of 10 um to 1 cm.
-pub fn allowed_errors() -> impl Strategy<Value = [f64; 3]> {
+pub(crate) fn allowed_errors() -> impl Strategy<Value = [f64; 3]> {
     prop::array::uniform3(1e-5f64..1e-2)
 }
 
 /// `chainacc init` on a chain: the starter config it writes must parse (and, with the URDF at
 /// `urdf` on disk, analyse or fail with a one-line error); returns whether it analysed.
-pub fn check_starter(
+pub(crate) fn check_starter(
     chain: &Chain,
     urdf: Option<&Path>,
     guess: Option<&urdf::TipGuess>,
@@ -121,7 +121,7 @@ pub fn check_starter(
 }
 
 /// Loads one text with one spec and checks whatever comes back; returns the chain if it loaded.
-pub fn load_and_check(
+pub(crate) fn load_and_check(
     text: &str,
     spec: &ChainSpec,
     case_u: &[f64],
@@ -177,7 +177,7 @@ pub fn load_and_check(
 
 /// Every check of a URDF text: three specs (default, the seed's tip, its base and tip) and
 /// [`urdf::guess_tip`].
-pub fn check_urdf_text(
+pub(crate) fn check_urdf_text(
     text: &str,
     seed: &Seed,
     u: &[f64],
@@ -223,7 +223,7 @@ pub fn check_urdf_text(
 
 /// Replays a saved URDF text (`urdf-<robot>-*` against that robot's seed, any other name against
 /// every seed) with every check, certification included.
-pub fn replay_urdf_text(name: &str, text: &str) -> Result<(), String> {
+pub(crate) fn replay_urdf_text(name: &str, text: &str) -> Result<(), String> {
     let counters = Counters::default();
     let u = fixed_u();
     let depth = Depth {

@@ -23,12 +23,12 @@
 //!   refuses (a `<!DOCTYPE>` or an undeclared namespace prefix, which chainacc's roxmltree pass
 //!   accepts, or what the URDF specification requires and chainacc does not use).
 
-pub mod checks;
-pub mod config;
-pub mod dynamics;
-pub mod load;
-pub mod mutate;
-pub mod strict;
+pub(crate) mod checks;
+pub(crate) mod config;
+pub(crate) mod dynamics;
+pub(crate) mod load;
+pub(crate) mod mutate;
+pub(crate) mod strict;
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
@@ -42,7 +42,7 @@ use std::time::Instant;
 // ---------------------------------------------------------------------------------------------
 
 /// The multiplier of every case count (`CHAINACC_FUZZ_CASES`, default 1).
-pub fn multiplier() -> u32 {
+pub(crate) fn multiplier() -> u32 {
     std::env::var("CHAINACC_FUZZ_CASES")
         .ok()
         .and_then(|v| v.trim().parse::<u32>().ok())
@@ -51,7 +51,7 @@ pub fn multiplier() -> u32 {
 }
 
 /// A proptest runner of `ci_cases` times [`multiplier`] cases.
-pub fn runner(ci_cases: u32) -> TestRunner {
+pub(crate) fn runner(ci_cases: u32) -> TestRunner {
     TestRunner::new(Config {
         cases: ci_cases * multiplier(),
         max_shrink_iters: 512,
@@ -62,7 +62,7 @@ pub fn runner(ci_cases: u32) -> TestRunner {
 }
 
 /// Saves an input that made a check fail, for replay; returns the path.
-pub fn save_input(label: &str, input: &str) -> String {
+pub(crate) fn save_input(label: &str, input: &str) -> String {
     use std::hash::{Hash, Hasher};
     let mut h = std::collections::hash_map::DefaultHasher::new();
     input.hash(&mut h);
@@ -74,7 +74,7 @@ pub fn save_input(label: &str, input: &str) -> String {
     }
 }
 
-pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         (*s).to_string()
     } else if let Some(s) = p.downcast_ref::<String>() {
@@ -85,7 +85,7 @@ pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// Runs `f`, turning a panic or a failed check into a test failure that shows the input.
-pub fn guarded<T>(
+pub(crate) fn guarded<T>(
     label: &str,
     input: &str,
     f: impl FnOnce() -> Result<T, String>,
@@ -104,10 +104,10 @@ pub fn guarded<T>(
 
 /// Counters printed at the end of each fuzz test, to show what the cases reached.
 #[derive(Default)]
-pub struct Counters(std::sync::Mutex<Vec<(&'static str, usize)>>);
+pub(crate) struct Counters(std::sync::Mutex<Vec<(&'static str, usize)>>);
 
 impl Counters {
-    pub fn bump(&self, name: &'static str) {
+    pub(crate) fn bump(&self, name: &'static str) {
         let mut v = self.0.lock().unwrap_or_else(|e| e.into_inner());
         match v.iter_mut().find(|(n, _)| *n == name) {
             Some((_, c)) => *c += 1,
@@ -115,7 +115,7 @@ impl Counters {
         }
     }
 
-    pub fn report(&self, test: &str, started: Instant) {
+    pub(crate) fn report(&self, test: &str, started: Instant) {
         let v = self.0.lock().unwrap_or_else(|e| e.into_inner());
         let mut line = format!("{test}: {:.1} s;", started.elapsed().as_secs_f64());
         for (n, c) in v.iter() {
@@ -127,7 +127,7 @@ impl Counters {
 }
 
 /// Runs a fuzz test and prints its counters.
-pub fn run_fuzz<S: Strategy>(
+pub(crate) fn run_fuzz<S: Strategy>(
     test: &str,
     ci_cases: u32,
     strategy: S,
@@ -153,7 +153,7 @@ pub fn run_fuzz<S: Strategy>(
 
 /// What a saved input is, by its file name, and so which test file replays it.
 #[derive(Debug, PartialEq, Eq, Clone, Copy)]
-pub enum Kind {
+pub(crate) enum Kind {
     /// `config-*`: a mutated config, replayed by `tests/fuzz_config.rs`.
     Config,
     /// `random-chain-*`: a random chain's URDF text, replayed by `tests/fuzz_chains.rs`.
@@ -164,7 +164,7 @@ pub enum Kind {
 }
 
 impl Kind {
-    pub fn of(file_name: &str) -> Kind {
+    pub(crate) fn of(file_name: &str) -> Kind {
         if file_name.starts_with("config") {
             Kind::Config
         } else if file_name.starts_with("random-chain") {
@@ -175,7 +175,7 @@ impl Kind {
     }
 
     /// The test file that replays inputs of this kind.
-    pub fn test_file(self) -> &'static str {
+    pub(crate) fn test_file(self) -> &'static str {
         match self {
             Kind::Config => "tests/it/fuzz_config.rs",
             Kind::RandomChain => "tests/it/fuzz_chains.rs",
@@ -185,7 +185,7 @@ impl Kind {
 }
 
 /// The fixed values in [-1, 1] that replays (and the structured edits) take joint values from.
-pub fn fixed_u() -> Vec<f64> {
+pub(crate) fn fixed_u() -> Vec<f64> {
     (0..16)
         .map(|k| ((k * 37 % 19) as f64 / 9.5) - 1.0)
         .collect()
@@ -194,7 +194,7 @@ pub fn fixed_u() -> Vec<f64> {
 /// Replays the inputs saved by failed cases, `CHAINACC_FUZZ_REPLAY=file[,file...]`, that are of
 /// `kind` with `check(file name, text)`; those of another kind are left to their own test file.
 /// Does nothing without the variable.
-pub fn replay(kind: Kind, check: impl Fn(&str, &str) -> Result<(), String>) {
+pub(crate) fn replay(kind: Kind, check: impl Fn(&str, &str) -> Result<(), String>) {
     let list = std::env::var("CHAINACC_FUZZ_REPLAY").unwrap_or_default();
     assert!(
         !list.is_empty(),

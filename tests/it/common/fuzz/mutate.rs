@@ -4,7 +4,7 @@
 use proptest::prelude::*;
 
 /// Tokens worth inserting into XML or YAML text.
-pub const SPECIAL_TOKENS: &[&str] = &[
+pub(crate) const SPECIAL_TOKENS: &[&str] = &[
     "\"",
     "'",
     "<",
@@ -86,7 +86,7 @@ pub const SPECIAL_TOKENS: &[&str] = &[
 ];
 
 /// Tokens for a number, or a list of three, in an attribute or a YAML value.
-pub const NUMBER_TOKENS: &[&str] = &[
+pub(crate) const NUMBER_TOKENS: &[&str] = &[
     "0",
     "1",
     "-1",
@@ -128,7 +128,7 @@ pub const NUMBER_TOKENS: &[&str] = &[
     "123456789012345678901234567890",
 ];
 
-pub fn number_token() -> impl Strategy<Value = String> {
+pub(crate) fn number_token() -> impl Strategy<Value = String> {
     prop_oneof![
         3 => prop::sample::select(NUMBER_TOKENS).prop_map(str::to_string),
         2 => (-10.0f64..10.0).prop_map(|v| format!("{v}")),
@@ -138,7 +138,7 @@ pub fn number_token() -> impl Strategy<Value = String> {
 
 /// A random attribute value: a number, a list of numbers (sometimes of the wrong length or with
 /// junk), or a special token.
-pub fn attribute_token() -> impl Strategy<Value = String> {
+pub(crate) fn attribute_token() -> impl Strategy<Value = String> {
     prop_oneof![
         2 => number_token(),
         4 => prop::collection::vec(number_token(), 1..=4).prop_map(|v| v.join(" ")),
@@ -147,7 +147,7 @@ pub fn attribute_token() -> impl Strategy<Value = String> {
     ]
 }
 
-pub fn insert_token() -> impl Strategy<Value = String> {
+pub(crate) fn insert_token() -> impl Strategy<Value = String> {
     prop_oneof![
         4 => prop::sample::select(SPECIAL_TOKENS).prop_map(str::to_string),
         2 => number_token(),
@@ -159,21 +159,21 @@ pub fn insert_token() -> impl Strategy<Value = String> {
 /// A choice among a list that is only known when the edit is applied: the position modulo the
 /// list's length.
 #[derive(Debug, Clone, Copy)]
-pub struct Pick(pub usize);
+pub(crate) struct Pick(pub usize);
 
 impl Pick {
-    pub fn index(self, len: usize) -> usize {
+    pub(crate) fn index(self, len: usize) -> usize {
         if len == 0 { 0 } else { self.0 % len }
     }
 }
 
-pub fn pick() -> impl Strategy<Value = Pick> {
+pub(crate) fn pick() -> impl Strategy<Value = Pick> {
     any::<usize>().prop_map(Pick)
 }
 
 /// A character-level edit; positions are taken modulo the text's length.
 #[derive(Debug, Clone)]
-pub enum CharEdit {
+pub(crate) enum CharEdit {
     Delete(Pick, usize),
     Duplicate(Pick, usize),
     Swap(Pick, Pick),
@@ -181,7 +181,7 @@ pub enum CharEdit {
     Truncate(Pick),
 }
 
-pub fn char_edit() -> impl Strategy<Value = CharEdit> {
+pub(crate) fn char_edit() -> impl Strategy<Value = CharEdit> {
     let len = prop_oneof![4 => 1usize..8, 2 => 8usize..80, 1 => 80usize..2000];
     prop_oneof![
         3 => (pick(), len.clone()).prop_map(|(i, n)| CharEdit::Delete(i, n)),
@@ -192,7 +192,7 @@ pub fn char_edit() -> impl Strategy<Value = CharEdit> {
     ]
 }
 
-pub fn apply_char_edit(text: &str, e: &CharEdit) -> String {
+pub(crate) fn apply_char_edit(text: &str, e: &CharEdit) -> String {
     let mut c: Vec<char> = text.chars().collect();
     let len = c.len();
     if len == 0 {

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 /// One joint as the strict reader sees it.
 #[derive(Debug)]
-pub struct StrictJoint {
+pub(crate) struct StrictJoint {
     pub name: String,
     pub kind: String,
     pub parent: String,
@@ -23,7 +23,7 @@ pub struct StrictJoint {
 
 /// The reason a strict reader refuses a text, by kind.
 #[derive(Debug, PartialEq, Eq, Clone, Copy)]
-pub enum Refusal {
+pub(crate) enum Refusal {
     /// Not well-formed XML (chainacc's XML parser is more lenient).
     Xml,
     /// A number or a list of numbers that does not parse strictly.
@@ -32,7 +32,7 @@ pub enum Refusal {
     Spec,
 }
 
-pub fn strict_numbers(v: &str, count: usize) -> Result<Vec<f64>, String> {
+pub(crate) fn strict_numbers(v: &str, count: usize) -> Result<Vec<f64>, String> {
     let parts: Vec<&str> = v.split_whitespace().collect();
     if parts.len() != count {
         return Err(format!("'{v}' does not hold {count} numbers"));
@@ -46,7 +46,7 @@ pub fn strict_numbers(v: &str, count: usize) -> Result<Vec<f64>, String> {
         .collect()
 }
 
-pub fn strict_joints(text: &str) -> Result<HashMap<String, StrictJoint>, (Refusal, String)> {
+pub(crate) fn strict_joints(text: &str) -> Result<HashMap<String, StrictJoint>, (Refusal, String)> {
     let doc = roxmltree::Document::parse(text).map_err(|e| (Refusal::Xml, e.to_string()))?;
     let robot = doc.root_element();
     if !robot.has_tag_name("robot") {
@@ -141,19 +141,19 @@ pub fn strict_joints(text: &str) -> Result<HashMap<String, StrictJoint>, (Refusa
 
 /// A name as XML reads an attribute value: line ends (`\r\n`, `\r`) as `\n`, then tabs and
 /// newlines as spaces. RustyXML, under urdf-rs, keeps them; names are compared in this form.
-pub fn xml_name(s: &str) -> String {
+pub(crate) fn xml_name(s: &str) -> String {
     s.replace("\r\n", "\n").replace(['\t', '\n', '\r'], " ")
 }
 
 /// How the strict reader judged a chain chainacc loaded.
-pub enum Verdict {
+pub(crate) enum Verdict {
     Agrees,
     Refused(Refusal, String),
 }
 
 /// Compares `chain` (loaded from `text` with no tool) with the strict reader's chain between the
 /// same links: the same moving joints, kinds and limits, and the same FK at `q`.
-pub fn compare_with_strict(text: &str, chain: &Chain, q: &[f64]) -> Result<Verdict, String> {
+pub(crate) fn compare_with_strict(text: &str, chain: &Chain, q: &[f64]) -> Result<Verdict, String> {
     let by_child = match strict_joints(text) {
         Ok(j) => j,
         Err((r, why)) => return Ok(Verdict::Refused(r, why)),
