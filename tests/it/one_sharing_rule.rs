@@ -96,7 +96,15 @@ fn analyze(dir: &Path, position: [f64; 3], seed: &[f64]) -> (Vec<f64>, Vec<(Meth
         ),
     )
     .unwrap();
-    let j = run_json(chainacc().arg("analyze").arg(&cfg).arg("--json"));
+    // Its files (the corner tables) go into the temporary folder, not the working tree.
+    let j = run_json(
+        chainacc()
+            .arg("analyze")
+            .arg(&cfg)
+            .arg("--json")
+            .arg("--out")
+            .arg(dir.join("out")),
+    );
     let p = &j["analysis"]["points"][0];
     let chosen = p["chosen"].as_u64().expect("a branch was analysed") as usize;
     let q: Vec<f64> = p["branches"][chosen]["q"]
