@@ -27,8 +27,16 @@ fn config(dir: &Path, errors: &str, allowed: &str) -> std::path::PathBuf {
     f
 }
 
+/// `chainacc analyze CFG --json`, run in the config's (temporary) folder so that its output
+/// folder is written there, never into the working tree.
 fn analyze_json(cfg: &Path) -> Value {
-    run_json(chainacc().arg("analyze").arg(cfg).arg("--json"))
+    run_json(
+        chainacc()
+            .current_dir(cfg.parent().unwrap())
+            .arg("analyze")
+            .arg(cfg)
+            .arg("--json"),
+    )
 }
 
 /// The point's dynamics block of an analyze summary.
@@ -202,7 +210,7 @@ fn bad_allowed_torques_are_one_line_errors_naming_the_key() {
         ("  allowed_torque: [1, -2, 3]\n", "is not positive"),
     ] {
         let cfg = config(dir.path(), ERRORS, line);
-        let (ok, _, err) = run(chainacc().arg("analyze").arg(&cfg));
+        let (ok, _, err) = run(chainacc().current_dir(dir.path()).arg("analyze").arg(&cfg));
         assert!(!ok, "{line}");
         assert_eq!(err.trim().lines().count(), 1, "{err}");
         assert!(err.contains("dynamics.allowed_torque"), "{err}");
