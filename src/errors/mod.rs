@@ -37,6 +37,9 @@
 //! - [`statistical`]: statistical tolerances for a yield, and their Monte Carlo check.
 //! - [`identify`]: identifiability over many configurations.
 //! - [`dh`]: how closely the modified DH table agrees with the product of exponentials.
+//! - [`motion`]: velocity and acceleration errors (eq. 57) and their turning values (eq. 58).
+//! - [`rate_file`]: the names of the joint-rate and joint-acceleration error parameters.
+//! - [`rate_inverse`]: allowed joint-rate and joint-acceleration errors.
 
 pub mod dh;
 pub mod direct;

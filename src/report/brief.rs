@@ -8,7 +8,7 @@
 //! Numbers are those of the full summary, in the same display units and decimals; nothing is
 //! computed here but the choice of what to show (the extremes of values the analysis holds).
 
-use super::number::{fixed, sci};
+use super::number::{fixed, fixed_no_minus_zero, sci};
 use super::tables::{
     Ctx, certified_scaled_note, ctx, path_conditioning_line, point_notes, table, timing_line,
     tolerance_extremes,
@@ -267,7 +267,7 @@ fn torque_text(
     let tau: Vec<String> = names
         .iter()
         .enumerate()
-        .map(|(i, n)| format!("{n} {}{}", fixed(s.tau[i], 4), unit(i)))
+        .map(|(i, n)| format!("{n} {}{}", fixed_no_minus_zero(s.tau[i], 4), unit(i)))
         .collect();
     let mut text = tau.join(", ");
     if let Some(e) = &s.errors
