@@ -10,8 +10,8 @@
 
 use super::number::{fixed, fixed_no_minus_zero, sci};
 use super::tables::{
-    Ctx, certified_scaled_note, ctx, path_conditioning_line, point_notes, table, timing_line,
-    tolerance_extremes,
+    Ctx, certified_scaled_note, ctx, path_conditioning_line, point_notes, summary_head, table,
+    timing_line, tolerance_extremes,
 };
 use crate::analysis::{Analysis, MethodResult, PointAnalysis, TrajectoryAnalysis};
 use crate::tolerance::JointTolerance;
@@ -36,22 +36,7 @@ use std::fmt::Write as _;
 pub fn brief_summary(a: &Analysis, config_name: &str) -> String {
     let c = ctx(a);
     let mut out = String::new();
-    let ch = &a.chain;
-    let _ = writeln!(
-        out,
-        "chainacc analyze {config_name}\nrobot '{}' ({}), chain {} -> {}, tool point {} {} in {}",
-        ch.robot,
-        ch.types,
-        ch.base_link,
-        ch.tip_link,
-        c.point(ch.tool_point),
-        c.lu(),
-        ch.tip_link
-    );
-    let _ = writeln!(out, "allowed {}", c.allowed_text(&a.allowed));
-    for w in &a.warnings {
-        let _ = writeln!(out, "  warning: {w}");
-    }
+    summary_head(&c, a, config_name, &mut out);
     for p in &a.points {
         point_brief(&c, a, p, &mut out);
     }

@@ -4,8 +4,8 @@ use super::tables::{
     Ctx, allocation_rows, branch_notes, branch_rows, branch_table_rows, certified_scaled_note,
     certified_text, conditioning_line, conditioning_line_of, corner_rows, ctx, listed_note,
     path_conditioning_line, picked_branch_rows, point_notes, point_picks, row_names, sample_picks,
-    sample_rows, signs_text, singular_warning, table, timing_line, tolerance_extremes,
-    tolerance_rows, yield_rows,
+    sample_rows, signs_text, singular_warning, summary_head, table, timing_line,
+    tolerance_extremes, tolerance_rows, yield_rows,
 };
 use crate::analysis::result::listed_corners;
 use crate::analysis::{Analysis, BranchSummary, MethodResult, PointAnalysis, TrajectoryAnalysis};
@@ -31,22 +31,7 @@ use std::fmt::Write as _;
 pub fn summary(a: &Analysis, config_name: &str) -> String {
     let c = ctx(a);
     let mut out = String::new();
-    let ch = &a.chain;
-    let _ = writeln!(
-        out,
-        "chainacc analyze {config_name}\nrobot '{}' ({}), chain {} -> {}, tool point {} {} in {}",
-        ch.robot,
-        ch.types,
-        ch.base_link,
-        ch.tip_link,
-        c.point(ch.tool_point),
-        c.lu(),
-        ch.tip_link
-    );
-    let _ = writeln!(out, "allowed {}", c.allowed_text(&a.allowed));
-    for w in &a.warnings {
-        let _ = writeln!(out, "  warning: {w}");
-    }
+    summary_head(&c, a, config_name, &mut out);
     for p in &a.points {
         point_summary(&c, &a.methods, p, &mut out);
     }

@@ -160,6 +160,28 @@ pub(crate) fn excess_text(row: Row, v: f64) -> String {
     format!("{} {}", super::number::sci(v, 1), row.unit())
 }
 
+/// The first lines of `analyze`'s terminal summary, short or `--verbose`: the config, the robot
+/// and its chain, the tool point (display units), the allowed errors and the settings' warnings.
+pub(crate) fn summary_head(c: &Ctx, a: &Analysis, config_name: &str, out: &mut String) {
+    use std::fmt::Write as _;
+    let ch = &a.chain;
+    let _ = writeln!(
+        out,
+        "chainacc analyze {config_name}\nrobot '{}' ({}), chain {} -> {}, tool point {} {} in {}",
+        ch.robot,
+        ch.types,
+        ch.base_link,
+        ch.tip_link,
+        c.point(ch.tool_point),
+        c.lu(),
+        ch.tip_link
+    );
+    let _ = writeln!(out, "allowed {}", c.allowed_text(&a.allowed));
+    for w in &a.warnings {
+        let _ = writeln!(out, "  warning: {w}");
+    }
+}
+
 /// "x, y, z" or "x, rz": the names of the limited rows.
 pub(crate) fn row_names(rows: &[Row]) -> String {
     rows.iter().map(|r| r.name()).collect::<Vec<_>>().join(", ")
