@@ -4,7 +4,7 @@
 //! Unknown keys are rejected; syntax and type errors carry the file's line and column. Numbers
 //! are SI (m, rad) unless written with a unit, e.g. `"7.5 mm"` or `"15 deg"` (see
 //! [`crate::units::Quantity`]). The URDF path is relative to the config file. See `configs/rrr.yaml`
-//! for a commented example and the README for every key.
+//! for a commented example and the guide's config chapter (`docs/src/config.md`) for every key.
 //!
 //! - [`schema`]: the sections and keys.
 //! - `resolve`: the config turned into the chain and one validated, SI-unit

@@ -18,7 +18,7 @@
 use crate::error::{Error, Result};
 use crate::errors::motion::{MotionTransfer, RateErrors};
 use crate::model::Chain;
-use crate::tolerance::{Allowed, Method, Row, Tolerances, joint_tolerances};
+use crate::tolerance::{Allowed, Method, Tolerances, joint_tolerances};
 use nalgebra::Matrix6xX;
 
 /// The level of the inverse problem.
@@ -137,14 +137,4 @@ pub fn allowed_rates(
         held: used,
         tolerances,
     })
-}
-
-/// The rows of a level, for names in messages and reports: `v_x` .. `w_z` or `a_x` .. `alpha_z`.
-pub fn row_name(level: Level, row: Row) -> String {
-    let (lin, ang) = match level {
-        Level::Velocity => ("v", "w"),
-        Level::Acceleration => ("a", "alpha"),
-    };
-    let axis = ["x", "y", "z"][row.axis()];
-    format!("{}_{axis}", if row.is_angular() { ang } else { lin })
 }

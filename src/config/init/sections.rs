@@ -18,7 +18,7 @@ pub(super) fn header(o: &mut String, chain: &Chain) {
         &format!(
             "Starter config for robot '{}' ({}, {} joints), chain {} -> {}, written by \
              `chainacc init`. Run it with `chainacc analyze THIS_FILE --out results/`, then edit the \
-             point, the trajectory and the allowed errors to suit the task (the README describes every key).",
+             point, the trajectory and the allowed errors to suit the task (docs/src/config.md lists every key).",
             chain.robot_name(),
             chain.type_string(),
             chain.dof(),

@@ -289,16 +289,6 @@ pub(crate) fn scaled(x: &Screw, s: f64) -> Screw {
     }
 }
 
-/// The pose of an origin after its GP error: `T Trans(x, y, z) Rz(rz) Ry(ry) Rx(rx)`, the six
-/// values in `e` (m and rad).
-pub fn perturbed_origin(t: &Pose, e: &[f64; 6]) -> Pose {
-    let d = Pose::from_parts(
-        Translation3::new(e[0], e[1], e[2]),
-        crate::model::screw::rotation_from_rpy(e[3], e[4], e[5]),
-    );
-    t * d
-}
-
 /// Checks that a set's DH parameters and the chain agree (they always do for sets of the model's
 /// own catalogue); kept for callers that build sets by hand.
 pub(crate) fn check_set(model: &ErrorModel, set: &ParameterSet) -> Result<()> {
